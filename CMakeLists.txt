@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.24)
+project(capflow VERSION 0.1.0 LANGUAGES C CXX)
+
+option(CAPFLOW_ENABLE_CUDA "Run kernels on a CUDA GPU (otherwise OpenMP on the CPU)" OFF)
+option(CAPFLOW_ENABLE_MPI "Build with MPI (a single-rank run still needs no mpirun)" ON)
+option(CAPFLOW_ENABLE_HDF5 "Build with HDF5 output" ON)
+option(CAPFLOW_ENABLE_TESTS "Build the GoogleTest suite" ON)
+option(CAPFLOW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CapflowDependencies)
+include(CapflowTargets)
+
+add_subdirectory(src)
+if(CAPFLOW_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,43 @@
+#pragma once
+/// The capflow commands: run, check, info, bench. Each returns the process exit code
+/// (DESIGN.md: 0 done, 2 bad input, 3 blow-up, 4 stopped by a signal).
+
+#include "capflow/io/scene.hpp"
+
+#include <ostream>
+#include <string>
+
+namespace capflow::app {
+
+inline constexpr int exit_done = 0;
+inline constexpr int exit_bad_input = 2;
+inline constexpr int exit_blow_up = 3;
+
+/// Runs the scene and writes timeseries.csv, profiles.csv and summary.json into out_dir.
+int run_scene(const io::Scene& scene, const std::string& out_dir, std::ostream& log);
+
+/// Prints the derived lattice parameters and the active stages without running.
+int check_scene(const io::Scene& scene, std::ostream& out);
+
+/// Prints the build and the device.
+int print_info(std::ostream& out);
+
+struct BenchOptions {
+    std::string shape = "tube";
+    int diameter = 80;          ///< cells across (tube, duct) or between the plates
+    int length = 320;           ///< cells along z
+    std::string precision = "both";
+    std::string collision = "trt";
+    std::string wall = "bouzidi";
+    std::string kernel = "specialised"; ///< specialised | generic | both
+    int steps = 100;            ///< steps per timed repeat
+    int repeats = 7;
+    int warmup = 20;
+    double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
+    std::string json;                ///< write results as JSON lines here too
+};
+
+/// Times the fused kernel after warm-up; prints MLUPS, bytes per update, bandwidth ratio.
+int bench(const BenchOptions& options, std::ostream& out);
+
+} // namespace capflow::app

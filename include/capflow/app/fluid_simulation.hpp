@@ -1,0 +1,90 @@
+#pragma once
+/// A fluid-only Simulation assembled from a scene: only the stages the scene calls
+/// for are built, and the fused kernel is chosen once here.
+///
+/// One step: body force F(t) of the drive -> fused pull-stream + collide with the
+/// wall rule -> swap. Diagnostics read the moments at sample times only.
+
+#include "capflow/analysis/exact_flow.hpp"
+#include "capflow/geometry/wall_links.hpp"
+#include "capflow/io/scene.hpp"
+#include "capflow/io/units.hpp"
+#include "capflow/lbm/fluid_kernels.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace capflow::app {
+
+/// Observables of one sample (lattice units unless stated).
+struct FlowSample {
+    long step = 0;
+    double t_star = 0.0;
+    double dpdz_star = 0.0;           ///< F(t)/F0 = 1 + A sin(omega t)
+    double flow_rate = 0.0;           ///< over the steady exact flow rate
+    double flow_rate_exact = 0.0;     ///< idem, exact; NaN without an exact solution
+    double centreline_velocity = 0.0; ///< over Vmax, mean of the nodes nearest the axis
+    double centreline_velocity_exact = 0.0;
+    double l2_error = 0.0; ///< |u - u_exact| / |u_exact| over fluid nodes; NaN without one
+    double max_velocity = 0.0; ///< largest |u| on the lattice (blow-up watch)
+};
+
+/// The u_z profile across the channel: tube azimuthally binned by r, plates along y,
+/// duct along y on the mid-plane; averaged along z. Exact values averaged the same way.
+struct FlowProfile {
+    double t_star = 0.0;
+    std::vector<double> coordinate; ///< r/R (tube) or y/H (plates, duct)
+    std::vector<double> velocity;   ///< u_z / Vmax
+    std::vector<double> exact;      ///< exact u_z / Vmax (NaN without one)
+};
+
+template <class Real>
+class FluidSimulation {
+public:
+    /// generic_kernel = true runs the kernel that carries every option (for the cost check).
+    explicit FluidSimulation(const io::Scene& scene, bool generic_kernel = false);
+
+    void advance();
+    long step() const { return m_step; }
+    double t_star() const { return m_step / m_units.steps_per_t_star; }
+
+    FlowSample sample() const;
+    FlowProfile profile() const;
+
+    const io::LatticeUnits& units() const { return m_units; }
+    const geometry::Channel& channel() const { return m_channel; }
+    const std::optional<analysis::ExactFlow>& exact() const { return m_exact; }
+    /// Fluid cells of the whole lattice (the MLUPS denominator).
+    long n_fluid_cells() const { return m_n_fluid_slice * m_channel.nz; }
+    long n_boundary_cells() const { return m_n_boundary_slice * m_channel.nz; }
+    long n_links() const { return m_n_links_slice * m_channel.nz; }
+    /// The active stages, in the order a step runs them.
+    const std::vector<std::string>& stages() const { return m_stages; }
+    /// Steps between two mass corrections (wall rules that do not conserve mass).
+    static constexpr long mass_correction_interval = 64;
+    /// u (SoA x, y, z) of every cell at the current time, on the host.
+    std::vector<Real> velocity_to_host() const;
+
+private:
+    double body_force_z(long step) const;
+
+    io::Scene m_scene;
+    io::LatticeUnits m_units;
+    geometry::Channel m_channel;
+    std::optional<analysis::ExactFlow> m_exact;
+    geometry::WallLinks m_links;
+    long m_n_fluid_slice = 0, m_n_boundary_slice = 0, m_n_links_slice = 0;
+    lbm::Lattice<Real> m_lattice;
+    lbm::StepInputs<Real> m_inputs;
+    lbm::StreamCollideFn<Real> m_stream_collide;
+    std::vector<std::string> m_stages;
+    bool m_mass_correction = false;
+    double m_target_mass = 0.0; ///< total rho - 1 over fluid cells held by the correction
+    long m_step = 0;
+};
+
+extern template class FluidSimulation<float>;
+extern template class FluidSimulation<double>;
+
+} // namespace capflow::app

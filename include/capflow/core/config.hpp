@@ -1,0 +1,38 @@
+#pragma once
+/// Build-wide definitions: the host/device function marker and the index type.
+///
+/// Physics written once is marked CAPFLOW_HD and compiled for the CPU by the
+/// C++ compiler, or for both host and device by nvcc when the CUDA backend is on.
+
+#include <cstdint>
+
+#if defined(__CUDACC__)
+#define CAPFLOW_HD __host__ __device__
+#define CAPFLOW_DEVICE_COMPILER 1
+#else
+#define CAPFLOW_HD
+#define CAPFLOW_DEVICE_COMPILER 0
+#endif
+
+#if defined(__CUDA_ARCH__)
+#define CAPFLOW_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__) && !defined(__clang__)
+#define CAPFLOW_UNROLL _Pragma("GCC unroll 19")
+#else
+#define CAPFLOW_UNROLL
+#endif
+
+namespace capflow {
+
+/// Signed index of cells, nodes and elements: 64 bits, so lattices beyond 2^31 cells work.
+using Index = std::int64_t;
+
+/// True when this build runs its kernels on a CUDA device.
+inline constexpr bool gpu_backend =
+#if defined(CAPFLOW_USE_CUDA)
+    true;
+#else
+    false;
+#endif
+
+} // namespace capflow

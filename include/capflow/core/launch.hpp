@@ -1,0 +1,124 @@
+#pragma once
+/// The launch layer: the only code that knows the backend.
+///
+/// for_each(n, f) calls f(i) for i in [0, n): one CUDA thread per index with the
+/// CUDA backend, an OpenMP loop otherwise. reduce(n, identity, f) sums f(i) in a
+/// fixed order for a given backend, size and thread count, so results repeat
+/// bitwise from run to run. f is a functor or a CAPFLOW_HD lambda captured by value.
+
+#include "capflow/core/config.hpp"
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/core/error.hpp"
+
+#include <vector>
+
+#if defined(CAPFLOW_USE_CUDA) && !defined(__CUDACC__)
+#error "capflow/core/launch.hpp: with the CUDA backend, a source that launches kernels must be compiled by nvcc (list it in the target's device sources)"
+#endif
+
+#if !defined(CAPFLOW_USE_CUDA)
+#include <omp.h>
+#endif
+
+namespace capflow {
+
+#if defined(CAPFLOW_USE_CUDA)
+
+namespace detail {
+
+inline constexpr int block_size = 256;
+inline constexpr Index max_reduce_blocks = 1024;
+
+template <class F>
+__global__ void __launch_bounds__(block_size) for_each_kernel(Index n, F f)
+{
+    const Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x;
+    if (i < n)
+        f(i);
+}
+
+template <class T, class F>
+__global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity, F f, T* partial)
+{
+    __shared__ T shared[block_size];
+    T sum = identity;
+    for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
+         i += static_cast<Index>(gridDim.x) * block_size)
+        sum = sum + f(i);
+    shared[threadIdx.x] = sum;
+    __syncthreads();
+    for (int stride = block_size / 2; stride > 0; stride /= 2) {
+        if (static_cast<int>(threadIdx.x) < stride)
+            shared[threadIdx.x] = shared[threadIdx.x] + shared[threadIdx.x + stride];
+        __syncthreads();
+    }
+    if (threadIdx.x == 0)
+        partial[blockIdx.x] = shared[0];
+}
+
+} // namespace detail
+
+template <class F>
+void for_each(Index n, F f)
+{
+    if (n <= 0)
+        return;
+    const auto n_blocks = static_cast<unsigned>((n + detail::block_size - 1) / detail::block_size);
+    detail::for_each_kernel<<<n_blocks, detail::block_size>>>(n, f);
+    CAPFLOW_CHECK_LAUNCH();
+}
+
+template <class T, class F>
+T reduce(Index n, T identity, F f)
+{
+    if (n <= 0)
+        return identity;
+    Index n_blocks = (n + detail::block_size - 1) / detail::block_size;
+    if (n_blocks > detail::max_reduce_blocks)
+        n_blocks = detail::max_reduce_blocks;
+    DeviceBuffer<T> partial(static_cast<std::size_t>(n_blocks));
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(
+        n, identity, f, partial.data());
+    CAPFLOW_CHECK_LAUNCH();
+    const std::vector<T> host = partial.to_host();
+    T sum = identity;
+    for (const T& value : host)
+        sum = sum + value;
+    return sum;
+}
+
+#else
+
+template <class F>
+void for_each(Index n, F f)
+{
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+        f(i);
+}
+
+template <class T, class F>
+T reduce(Index n, T identity, F f)
+{
+    // One contiguous chunk per thread, partial sums added in thread order: deterministic.
+    const int n_threads = omp_get_max_threads();
+    std::vector<T> partial(static_cast<std::size_t>(n_threads), identity);
+#pragma omp parallel num_threads(n_threads)
+    {
+        const int thread = omp_get_thread_num();
+        const Index begin = n * thread / n_threads;
+        const Index end = n * (thread + 1) / n_threads;
+        T sum = identity;
+        for (Index i = begin; i < end; ++i)
+            sum = sum + f(i);
+        partial[static_cast<std::size_t>(thread)] = sum;
+    }
+    T sum = identity;
+    for (const T& value : partial)
+        sum = sum + value;
+    return sum;
+}
+
+#endif
+
+} // namespace capflow

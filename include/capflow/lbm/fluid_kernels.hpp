@@ -1,0 +1,61 @@
+#pragma once
+/// The fluid stages on a Lattice: the fused pull-stream + collide step, the moments
+/// for output, and the initial state. The fused step is a template over
+/// (collision, wall rule, force field) instantiated once per combination in
+/// src/lbm/stream_collide_*.cpp and chosen at setup by select_stream_collide.
+
+#include "capflow/lbm/kernels/collision.hpp"
+#include "capflow/lbm/lattice.hpp"
+
+#include <string>
+
+namespace capflow::lbm {
+
+/// What one step needs beyond the lattice: rates and the uniform body force at t.
+template <class Real>
+struct StepInputs {
+    CollisionRates<Real> rates;
+    WallRuleKind wall_rule = WallRuleKind::bounce_back;
+    Real body_force[3] = {0, 0, 0};
+};
+
+/// One fused step: reads populations(), writes next_populations(); the caller swaps.
+template <class Real>
+using StreamCollideFn = void (*)(Lattice<Real>&, const StepInputs<Real>&);
+
+/// The specialised kernel for the scene's choices; generic = true returns the single
+/// kernel that decides collision, wall rule and force field per cell at run time.
+template <class Real>
+StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKind wall,
+                                            bool with_force_field, bool generic = false);
+
+/// Name of the kernel select_stream_collide returns, for logs and summaries.
+std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool with_force_field,
+                                bool generic);
+
+/// Density deviation and velocity of every cell at the lattice's current time
+/// (the pull of the stored post-collision values), with the half-force correction.
+/// Solid cells get zeros. Output arrays: rho - 1 and u (SoA x, y, z), n_cells each.
+template <class Real>
+void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
+                     Real* density_deviation, Real* velocity);
+
+/// Sets every cell to equilibrium at rho = 1 with the velocity (0, 0, uz_slice) that
+/// is given per slice node (nx * ny values, the same for every z); uz is reduced by
+/// half the body force so that the first moments return uz itself.
+template <class Real>
+void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
+                            const Real* body_force);
+
+/// Sum of rho - 1 over the fluid cells (the stored post-collision populations).
+template <class Real>
+double total_density_deviation(const Lattice<Real>& lattice);
+
+/// Adds delta to rho in every fluid cell at rest velocity change zero (g_q += w_q delta).
+/// Used to hold the total mass fixed where the wall rule does not conserve it: the
+/// linear Bouzidi rule on curved walls leaks mass at O(|u| s) per link
+/// (Bao, Yuan & Schaefer 2008, doi:10.1016/j.jcp.2007.12.007 discuss the loss).
+template <class Real>
+void shift_density(Lattice<Real>& lattice, double delta);
+
+} // namespace capflow::lbm

@@ -1,0 +1,48 @@
+#pragma once
+/// The fused pull-stream + collide kernel of one cell (lattice units).
+///
+/// Per fluid cell: pull the 19 populations (stream.hpp), add the per-cell force to
+/// the uniform body force where the scene has a force field, collide (collision.hpp),
+/// store into the other buffer at the same cell. Solid cells are skipped: they are
+/// never read through an uncut link. Bytes per fluid-cell update: 2 x 19 x sizeof(Real)
+/// (+ the slice tables, which stay in cache, + the cut links of boundary cells).
+
+#include "capflow/lbm/kernels/collision.hpp"
+#include "capflow/lbm/kernels/stream.hpp"
+
+namespace capflow::lbm {
+
+enum class ForceField { none, per_cell };
+
+template <class Real, class Collision, class WallRule, ForceField field>
+struct StreamCollideCell {
+    const Real* f_in;
+    Real* f_out;
+    LatticeView<Real> lattice;
+    CollisionRates<Real> rates;
+    Real fx, fy, fz;
+    const Real* force; ///< SoA force field (x, y, z), or null when field == none
+
+    CAPFLOW_HD void operator()(Index cell) const
+    {
+        const Index slice_node = cell % lattice.shape.n_slice();
+        if (lattice.kind[slice_node] == 0)
+            return;
+        Real g[n_velocities];
+        pull<WallRule>(f_in, lattice, cell, g);
+        Real gx = fx, gy = fy, gz = fz;
+        if constexpr (field == ForceField::per_cell) {
+            const Index n = lattice.n_cells;
+            gx += force[cell];
+            gy += force[n + cell];
+            gz += force[2 * n + cell];
+        }
+        Collision::apply(g, rates, gx, gy, gz);
+        const Index n = lattice.n_cells;
+        CAPFLOW_UNROLL
+        for (int q = 0; q < n_velocities; ++q)
+            f_out[q * n + cell] = g[q];
+    }
+};
+
+} // namespace capflow::lbm

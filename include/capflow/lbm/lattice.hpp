@@ -1,0 +1,60 @@
+#pragma once
+/// The lattice state of one rank: two population buffers (pull scheme), the wall
+/// data of one cross-section, and the optional per-cell force field.
+
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/lbm/kernels/stream.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace capflow::lbm {
+
+/// Host description of the cut links of one slice (filled by the geometry layer).
+struct SliceBoundary {
+    std::vector<std::uint8_t> kind;
+    std::vector<std::uint32_t> link_mask;
+    std::vector<std::int32_t> link_offset;
+    std::vector<double> fraction;
+    std::vector<double> wall_velocity_z;
+};
+
+template <class Real>
+class Lattice {
+public:
+    Lattice(const LatticeShape& shape, const SliceBoundary& boundary, bool with_force_field);
+
+    const LatticeShape& shape() const { return m_shape; }
+    Index n_cells() const { return m_shape.n_cells(); }
+    LatticeView<Real> view(WallRuleKind rule) const;
+
+    /// Post-collision populations of the last completed step.
+    const Real* populations() const { return m_f[m_current].data(); }
+    Real* populations() { return m_f[m_current].data(); }
+    Real* next_populations() { return m_f[1 - m_current].data(); }
+    void swap() { m_current = 1 - m_current; }
+
+    bool has_force_field() const { return !m_force.empty(); }
+    /// Force density field, three SoA components (x, y, z) of n_cells each.
+    Real* force_field() { return m_force.data(); }
+    const Real* force_field() const { return m_force.data(); }
+
+    /// Populations of every cell to host memory (checks and I/O only).
+    std::vector<Real> populations_to_host() const { return m_f[m_current].to_host(); }
+
+private:
+    LatticeShape m_shape;
+    DeviceBuffer<Real> m_f[2];
+    int m_current = 0;
+    DeviceBuffer<std::uint8_t> m_kind;
+    DeviceBuffer<std::uint32_t> m_link_mask;
+    DeviceBuffer<std::int32_t> m_link_offset;
+    DeviceBuffer<Real> m_link_fraction;
+    DeviceBuffer<Real> m_link_wall_term;
+    DeviceBuffer<Real> m_force;
+};
+
+extern template class Lattice<float>;
+extern template class Lattice<double>;
+
+} // namespace capflow::lbm

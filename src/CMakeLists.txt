@@ -1,0 +1,39 @@
+# One library per layer; each links only the layers below it.
+set(CAPFLOW_INCLUDE ${PROJECT_SOURCE_DIR}/include)
+
+add_library(capflow_core core/error.cpp core/device_memory.cpp core/stopwatch.cpp
+            core/device_info.cpp)
+target_include_directories(capflow_core PUBLIC ${CAPFLOW_INCLUDE})
+target_link_libraries(capflow_core PUBLIC capflow_options)
+
+add_library(capflow_lbm)
+capflow_device_sources(capflow_lbm lbm/lattice.cpp lbm/fluid_kernels.cpp
+                       lbm/stream_collide_bgk.cpp lbm/stream_collide_trt.cpp
+                       lbm/stream_collide_mrt.cpp lbm/stream_collide_generic.cpp)
+target_link_libraries(capflow_lbm PUBLIC capflow_core)
+
+add_library(capflow_geometry geometry/channel.cpp geometry/wall_links.cpp)
+target_link_libraries(capflow_geometry PUBLIC capflow_lbm)
+
+add_library(capflow_analysis analysis/bessel.cpp analysis/exact_flow.cpp)
+target_link_libraries(capflow_analysis PUBLIC capflow_geometry)
+
+add_library(capflow_io io/scene.cpp io/units.cpp)
+target_link_libraries(capflow_io PUBLIC capflow_geometry PRIVATE capflow_tomlplusplus)
+
+add_library(capflow_app app/fluid_simulation.cpp app/run_scene.cpp app/bench.cpp app/info.cpp)
+target_link_libraries(capflow_app PUBLIC capflow_io capflow_analysis capflow_lbm
+                      PRIVATE fmt::fmt)
+target_compile_definitions(capflow_app PRIVATE CAPFLOW_VERSION="${PROJECT_VERSION}"
+                           CAPFLOW_GIT_COMMIT="${CAPFLOW_GIT_COMMIT}")
+if(CAPFLOW_ENABLE_HDF5)
+  target_include_directories(capflow_app PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(capflow_app PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+
+add_executable(capflow app/main.cpp)
+target_link_libraries(capflow PRIVATE capflow_app CLI11::CLI11)
+if(CAPFLOW_ENABLE_MPI)
+  target_link_libraries(capflow PRIVATE MPI::MPI_C)
+endif()
+install(TARGETS capflow)

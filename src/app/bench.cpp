@@ -1,0 +1,139 @@
+#include "capflow/app/commands.hpp"
+#include "capflow/app/fluid_simulation.hpp"
+#include "capflow/core/device_info.hpp"
+#include "capflow/core/error.hpp"
+#include "capflow/core/stopwatch.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+#include <fstream>
+#include <vector>
+
+namespace capflow::app {
+
+namespace {
+
+io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
+{
+    io::Scene scene;
+    scene.name = "bench";
+    scene.channel.shape = geometry::parse_shape(o.shape);
+    // One a0 is half the diameter: radius_over_a0 = 1, cells_per_a0 = D/2.
+    if (o.diameter < 4 || o.diameter % 2 != 0)
+        throw InputError("--diameter", "must be an even number of cells >= 4");
+    scene.channel.cells_per_a0 = o.diameter / 2;
+    scene.channel.radius_over_a0 = 1.0;
+    scene.channel.length_over_a0 = static_cast<double>(o.length) / scene.channel.cells_per_a0;
+    if (scene.channel.shape == geometry::Shape::plates)
+        scene.channel.width_over_a0 = 2.0;
+    scene.channel.wall = o.wall == "bouzidi" ? lbm::WallRuleKind::bouzidi
+                                             : lbm::WallRuleKind::bounce_back;
+    // The paper's Re = 10 at Vmax = 0.05: a realistic tau, steady drive.
+    scene.flow.reynolds = 10.0;
+    scene.flow.max_velocity = 0.05;
+    scene.numerics.collision = o.collision == "bgk"   ? lbm::CollisionKind::bgk
+                               : o.collision == "mrt" ? lbm::CollisionKind::mrt
+                                                      : lbm::CollisionKind::trt;
+    scene.numerics.precision = precision == "fp32" ? io::Precision::fp32 : io::Precision::fp64;
+    scene.run.t_star_end = 1.0;
+    return scene;
+}
+
+struct BenchResult {
+    std::string kernel;
+    std::string precision;
+    double median_s = 0.0;   ///< per step
+    double mlups = 0.0;      ///< fluid cells
+    double bytes_per_update = 0.0;
+    double bandwidth = 0.0;  ///< bytes/s
+    long fluid_cells = 0;
+    long cells = 0;
+};
+
+template <class Real>
+BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic)
+{
+    FluidSimulation<Real> sim(scene, generic);
+    for (int s = 0; s < o.warmup; ++s)
+        sim.advance();
+    Stopwatch watch;
+    std::vector<double> per_step;
+    for (int r = 0; r < o.repeats; ++r) {
+        watch.start();
+        for (int s = 0; s < o.steps; ++s)
+            sim.advance();
+        per_step.push_back(watch.stop() / o.steps);
+    }
+    std::sort(per_step.begin(), per_step.end());
+    BenchResult result;
+    result.kernel = generic ? "generic" : "specialised";
+    result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
+    result.median_s = per_step[per_step.size() / 2];
+    result.fluid_cells = sim.n_fluid_cells();
+    result.cells = static_cast<long>(sim.channel().nx) * sim.channel().ny * sim.channel().nz;
+    result.mlups = 1e-6 * static_cast<double>(result.fluid_cells) / result.median_s;
+    // Fewest bytes a fluid-cell update must move: 19 populations read and 19 written.
+    // The slice tables stay in cache; cut links add their fraction and wall term (and
+    // for Bouzidi one more population), counted here per fluid cell on average.
+    const double links_per_cell =
+        static_cast<double>(sim.n_links()) / static_cast<double>(result.fluid_cells);
+    const double link_bytes = links_per_cell * 2.0 * sizeof(Real);
+    result.bytes_per_update = 2.0 * 19.0 * sizeof(Real) + link_bytes;
+    result.bandwidth = result.bytes_per_update * static_cast<double>(result.fluid_cells) /
+                       result.median_s;
+    return result;
+}
+
+} // namespace
+
+int bench(const BenchOptions& o, std::ostream& out)
+{
+    const DeviceInfo device = query_device();
+    std::vector<std::string> precisions;
+    if (o.precision == "both" || o.precision == "fp32")
+        precisions.push_back("fp32");
+    if (o.precision == "both" || o.precision == "fp64")
+        precisions.push_back("fp64");
+    std::vector<bool> kernels;
+    if (o.kernel == "both" || o.kernel == "specialised")
+        kernels.push_back(false);
+    if (o.kernel == "both" || o.kernel == "generic")
+        kernels.push_back(true);
+    if (precisions.empty() || kernels.empty())
+        throw InputError("--precision/--kernel", "use fp32 | fp64 | both and "
+                                                 "specialised | generic | both");
+
+    std::ofstream json;
+    if (!o.json.empty())
+        json.open(o.json, std::ios::app);
+    fmt::print(out, "device: {} ({})\n", device.name, device.backend);
+    fmt::print(out, "lattice: {} D = {} cells, L = {} cells; {} collision, {} walls\n", o.shape,
+               o.diameter, o.length, o.collision, o.wall);
+    fmt::print(out, "{:<12} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel", "prec",
+               "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
+    for (const std::string& precision : precisions)
+        for (const bool generic : kernels) {
+            const io::Scene scene = bench_scene(o, precision);
+            const BenchResult r = precision == "fp32" ? time_kernel<float>(o, scene, generic)
+                                                      : time_kernel<double>(o, scene, generic);
+            const double ratio = r.bandwidth / o.peak_bandwidth;
+            fmt::print(out, "{:<12} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} {:>7.1f}%\n",
+                       r.kernel, r.precision, 1e3 * r.median_s, r.mlups, r.bytes_per_update,
+                       1e-9 * r.bandwidth, 100.0 * ratio);
+            if (json)
+                json << fmt::format(
+                    "{{\"device\": \"{}\", \"shape\": \"{}\", \"diameter\": {}, \"length\": {}, "
+                    "\"collision\": \"{}\", \"wall\": \"{}\", \"kernel\": \"{}\", "
+                    "\"precision\": \"{}\", \"cells\": {}, \"fluid_cells\": {}, "
+                    "\"median_step_s\": {:.6e}, \"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
+                    "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
+                    device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
+                    r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups,
+                    r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
+        }
+    return exit_done;
+}
+
+} // namespace capflow::app

@@ -1,0 +1,233 @@
+#include "capflow/app/fluid_simulation.hpp"
+
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/core/error.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace capflow::app {
+
+namespace {
+
+lbm::LatticeShape lattice_shape(const geometry::Channel& channel)
+{
+    lbm::LatticeShape shape;
+    shape.nx = channel.nx;
+    shape.ny = channel.ny;
+    shape.nz = channel.nz;
+    shape.periodic_x = channel.periodic_x();
+    return shape;
+}
+
+lbm::SliceBoundary slice_boundary(const geometry::WallLinks& links)
+{
+    return {links.kind, links.link_mask, links.link_offset, links.fraction,
+            links.wall_velocity_z};
+}
+
+analysis::Drive drive_of(const io::LatticeUnits& u)
+{
+    return {u.body_force0, u.amplitude, u.omega};
+}
+
+constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
+
+} // namespace
+
+template <class Real>
+FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kernel)
+    : m_scene(scene), m_units(io::derive_units(scene)),
+      m_channel(io::make_channel(scene, m_units)),
+      m_exact(analysis::ExactFlow::make(m_channel, m_units.viscosity, drive_of(m_units))),
+      m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
+      m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
+      m_lattice(lattice_shape(m_channel), slice_boundary(m_links), generic_kernel)
+{
+    const io::NumericsScene& n = scene.numerics;
+    m_inputs.rates = lbm::make_collision_rates<Real>(n.collision, m_units.tau, n.trt_magic);
+    m_inputs.wall_rule = scene.channel.wall;
+    // A fluid-only scene has no force field: the capsule stages will switch it on.
+    const bool with_force_field = false;
+    m_stream_collide = lbm::select_stream_collide<Real>(n.collision, scene.channel.wall,
+                                                        with_force_field, generic_kernel);
+
+    if (scene.flow.drive == io::DriveKind::shear)
+        m_stages.push_back("drive: moving walls (U = +-" + std::to_string(m_units.max_velocity) +
+                           ")");
+    else if (m_units.pulsatile())
+        m_stages.push_back("drive: pulsatile body force F0 (1 + A sin(2 pi f t))");
+    else
+        m_stages.push_back("drive: steady body force F0");
+    m_stages.push_back("fluid: " + lbm::stream_collide_name(n.collision, scene.channel.wall,
+                                                            with_force_field, generic_kernel) +
+                       " in " + io::to_string(n.precision));
+    m_stages.push_back("walls: " + io::to_string(scene.channel.wall) + " on " +
+                       std::to_string(m_n_links_slice) + " cut links per slice");
+    m_mass_correction = scene.channel.wall == lbm::WallRuleKind::bouzidi;
+    if (m_mass_correction)
+        m_stages.push_back("mass correction: every " + std::to_string(mass_correction_interval) +
+                           " steps (Bouzidi walls do not conserve mass)");
+
+    // Initial state: the exact developed flow where the scene asks for it, else rest.
+    std::vector<Real> uz(static_cast<std::size_t>(m_channel.nx) * m_channel.ny, Real(0));
+    if (scene.flow.initial == io::InitialFlow::developed) {
+        if (!m_exact)
+            throw InputError("flow.initial", "'developed' needs an exact solution for this "
+                                             "channel and drive: use \"rest\"");
+        for (int j = 0; j < m_channel.ny; ++j)
+            for (int i = 0; i < m_channel.nx; ++i)
+                if (m_links.kind[static_cast<std::size_t>(j) * m_channel.nx + i] != 0)
+                    uz[static_cast<std::size_t>(j) * m_channel.nx + i] = static_cast<Real>(
+                        m_exact->velocity(m_channel.node_x(i), m_channel.node_y(j), 0.0));
+    }
+    const DeviceBuffer<Real> uz_slice(uz);
+    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(0))};
+    lbm::initialise_equilibrium(m_lattice, uz_slice, force);
+    if (m_mass_correction)
+        m_target_mass = lbm::total_density_deviation(m_lattice);
+}
+
+template <class Real>
+double FluidSimulation<Real>::body_force_z(long step) const
+{
+    if (!m_units.pulsatile())
+        return m_units.body_force0;
+    return m_units.body_force0 *
+           (1.0 + m_units.amplitude * std::sin(m_units.omega * static_cast<double>(step)));
+}
+
+template <class Real>
+void FluidSimulation<Real>::advance()
+{
+    m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
+    m_stream_collide(m_lattice, m_inputs);
+    m_lattice.swap();
+    ++m_step;
+    if (m_mass_correction && m_step % mass_correction_interval == 0) {
+        const double mass = lbm::total_density_deviation(m_lattice);
+        lbm::shift_density(m_lattice, (m_target_mass - mass) / static_cast<double>(n_fluid_cells()));
+    }
+}
+
+template <class Real>
+std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
+{
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
+    DeviceBuffer<Real> density(n), velocity(3 * n);
+    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
+    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, density.data(), velocity.data());
+    return velocity.to_host();
+}
+
+template <class Real>
+FlowSample FluidSimulation<Real>::sample() const
+{
+    const std::vector<Real> u = velocity_to_host();
+    const int nx = m_channel.nx, ny = m_channel.ny, nz = m_channel.nz;
+    const auto n = static_cast<std::size_t>(nx) * ny * nz;
+    const double t = static_cast<double>(m_step);
+    FlowSample s;
+    s.step = m_step;
+    s.t_star = t_star();
+    s.dpdz_star = m_units.body_force0 > 0.0 ? body_force_z(m_step) / m_units.body_force0
+                                            : not_a_number;
+
+    // Nodes nearest the axis: the two (or one) middle indices in x and y.
+    const auto near_axis = [](int count, int index) {
+        return count % 2 == 0 ? (index == count / 2 - 1 || index == count / 2)
+                              : index == count / 2;
+    };
+    double flow = 0.0, error2 = 0.0, exact2 = 0.0, centre = 0.0, centre_exact = 0.0;
+    double umax = 0.0;
+    long n_centre = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t sn = static_cast<std::size_t>(j) * nx + i;
+            if (m_links.kind[sn] == 0)
+                continue;
+            const double ue =
+                m_exact ? m_exact->velocity(m_channel.node_x(i), m_channel.node_y(j), t) : 0.0;
+            const bool centre_node =
+                near_axis(nx, i) && near_axis(ny, j) && m_channel.shape != geometry::Shape::plates;
+            const bool plates_centre = m_channel.shape == geometry::Shape::plates && near_axis(ny, j);
+            for (int k = 0; k < nz; ++k) {
+                const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
+                const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
+                flow += uz;
+                error2 += ux * ux + uy * uy + (uz - ue) * (uz - ue);
+                exact2 += ue * ue;
+                umax = std::max(umax, std::sqrt(ux * ux + uy * uy + uz * uz));
+                if (centre_node || plates_centre) {
+                    centre += uz;
+                    centre_exact += ue;
+                    ++n_centre;
+                }
+            }
+        }
+    // Flow rates over the steady exact one; over Vmax times the area where that is 0 or unknown.
+    double q0 = m_exact ? m_exact->steady_flow_rate() : 0.0;
+    if (q0 == 0.0)
+        q0 = m_units.max_velocity * m_channel.area();
+    s.flow_rate = flow / nz / q0;
+    s.flow_rate_exact = m_exact ? m_exact->flow_rate(t) / q0 : not_a_number;
+    s.centreline_velocity = centre / std::max(1L, n_centre) / m_units.max_velocity;
+    s.centreline_velocity_exact =
+        m_exact ? centre_exact / std::max(1L, n_centre) / m_units.max_velocity : not_a_number;
+    s.l2_error = m_exact && exact2 > 0.0 ? std::sqrt(error2 / exact2) : not_a_number;
+    s.max_velocity = umax;
+    return s;
+}
+
+template <class Real>
+FlowProfile FluidSimulation<Real>::profile() const
+{
+    const std::vector<Real> u = velocity_to_host();
+    const int nx = m_channel.nx, ny = m_channel.ny, nz = m_channel.nz;
+    const auto n = static_cast<std::size_t>(nx) * ny * nz;
+    const double t = static_cast<double>(m_step), H = m_channel.half_width;
+    const bool tube = m_channel.shape == geometry::Shape::tube;
+    const int n_bins = tube ? static_cast<int>(std::ceil(H)) : ny;
+    std::vector<double> coordinate(n_bins, 0.0), velocity(n_bins, 0.0), exact(n_bins, 0.0);
+    std::vector<long> count(n_bins, 0);
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t sn = static_cast<std::size_t>(j) * nx + i;
+            if (m_links.kind[sn] == 0)
+                continue;
+            const double x = m_channel.node_x(i), y = m_channel.node_y(j);
+            int bin = j;
+            double position = y / H;
+            if (tube) {
+                const double r = std::hypot(x, y);
+                bin = std::min(n_bins - 1, static_cast<int>(r));
+                position = r / H;
+            } else if (m_channel.shape == geometry::Shape::duct &&
+                       std::abs(x) > 0.5 + 1e-9) {
+                continue; // the duct's profile is the mid-plane column(s)
+            }
+            const double ue = m_exact ? m_exact->velocity(x, y, t) : not_a_number;
+            for (int k = 0; k < nz; ++k) {
+                const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
+                coordinate[bin] += position;
+                velocity[bin] += u[2 * n + c];
+                exact[bin] += ue;
+                ++count[bin];
+            }
+        }
+    FlowProfile p;
+    p.t_star = t_star();
+    for (int b = 0; b < n_bins; ++b)
+        if (count[b] > 0) {
+            p.coordinate.push_back(coordinate[b] / count[b]);
+            p.velocity.push_back(velocity[b] / count[b] / m_units.max_velocity);
+            p.exact.push_back(exact[b] / count[b] / m_units.max_velocity);
+        }
+    return p;
+}
+
+template class FluidSimulation<float>;
+template class FluidSimulation<double>;
+
+} // namespace capflow::app

@@ -1,0 +1,108 @@
+// The capflow command: run, check, info, bench.
+
+#include "capflow/app/commands.hpp"
+#include "capflow/core/device_info.hpp"
+#include "capflow/core/error.hpp"
+#include "capflow/io/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <iostream>
+
+#if defined(CAPFLOW_USE_MPI)
+#include <mpi.h>
+#endif
+
+namespace {
+
+/// MPI for the whole process; a single-rank run needs no mpirun (singleton start).
+class MpiSession {
+public:
+    MpiSession(int& argc, char**& argv)
+    {
+#if defined(CAPFLOW_USE_MPI)
+        MPI_Init(&argc, &argv);
+        MPI_Comm_size(MPI_COMM_WORLD, &m_size);
+        MPI_Comm local;
+        MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &local);
+        MPI_Comm_rank(local, &m_local_rank);
+        MPI_Comm_free(&local);
+#else
+        (void)argc;
+        (void)argv;
+#endif
+    }
+    ~MpiSession()
+    {
+#if defined(CAPFLOW_USE_MPI)
+        MPI_Finalize();
+#endif
+    }
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+    int size() const { return m_size; }
+    int local_rank() const { return m_local_rank; }
+
+private:
+    int m_size = 1;
+    int m_local_rank = 0;
+};
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    MpiSession mpi(argc, argv);
+    CLI::App cli{"capflow: capsules in steady and pulsatile channel flow (lattice Boltzmann)"};
+    cli.require_subcommand(1);
+
+    std::string scene_path, out_dir = "out";
+    auto* run = cli.add_subcommand("run", "run a scene");
+    run->add_option("scene", scene_path, "scene file (TOML)")->required();
+    run->add_option("--out", out_dir, "output folder (default: out)");
+
+    auto* check = cli.add_subcommand("check", "print derived lattice parameters and stages");
+    check->add_option("scene", scene_path, "scene file (TOML)")->required();
+
+    cli.add_subcommand("info", "print the build and the device");
+
+    capflow::app::BenchOptions bench_options;
+    auto* bench = cli.add_subcommand("bench", "time the fused fluid kernel");
+    bench->add_option("--shape", bench_options.shape, "tube | duct | plates");
+    bench->add_option("--diameter", bench_options.diameter, "cells across (even)");
+    bench->add_option("--length", bench_options.length, "cells along z");
+    bench->add_option("--precision", bench_options.precision, "fp32 | fp64 | both");
+    bench->add_option("--collision", bench_options.collision, "bgk | trt | mrt");
+    bench->add_option("--wall", bench_options.wall, "bounce-back | bouzidi");
+    bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");
+    bench->add_option("--steps", bench_options.steps, "steps per timed repeat");
+    bench->add_option("--repeats", bench_options.repeats, "timed repeats (median reported)");
+    bench->add_option("--warmup", bench_options.warmup, "untimed steps first");
+    bench->add_option("--peak-bandwidth", bench_options.peak_bandwidth,
+                      "copy bandwidth in bytes/s (read + write) for the roofline ratio");
+    bench->add_option("--json", bench_options.json, "append results as JSON lines to this file");
+
+    CLI11_PARSE(cli, argc, argv);
+
+    try {
+        if (mpi.size() > 1)
+            throw capflow::Error("this version of capflow runs on one rank; the z-slab "
+                                 "decomposition across ranks is not implemented yet");
+        capflow::select_device(mpi.local_rank());
+        if (*run)
+            return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir,
+                                           std::cout);
+        if (*check)
+            return capflow::app::check_scene(capflow::io::read_scene(scene_path), std::cout);
+        if (*bench)
+            return capflow::app::bench(bench_options, std::cout);
+        return capflow::app::print_info(std::cout);
+    } catch (const capflow::InputError& e) {
+        std::cerr << "capflow: bad input: " << e.what() << "\n";
+        return capflow::app::exit_bad_input;
+    } catch (const std::exception& e) {
+        std::cerr << "capflow: error: " << e.what() << "\n";
+        return 1;
+    }
+}

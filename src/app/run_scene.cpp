@@ -1,0 +1,273 @@
+#include "capflow/app/commands.hpp"
+#include "capflow/app/fluid_simulation.hpp"
+#include "capflow/core/device_info.hpp"
+#include "capflow/core/device_memory.hpp"
+#include "capflow/core/error.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <vector>
+
+namespace capflow::app {
+
+namespace {
+
+std::string json_string(const std::string& text)
+{
+    std::string out = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\')
+            out += '\\';
+        if (c == '\n') {
+            out += "\\n";
+            continue;
+        }
+        out += c;
+    }
+    return out + "\"";
+}
+
+std::string json_number(double value)
+{
+    return std::isfinite(value) ? fmt::format("{:.10g}", value) : "null";
+}
+
+std::string csv_number(double value)
+{
+    return std::isfinite(value) ? fmt::format("{:.12g}", value) : "nan";
+}
+
+void print_parameters(const io::Scene& scene, const io::LatticeUnits& u,
+                      const geometry::Channel& channel, std::ostream& out)
+{
+    fmt::print(out, "scene            {}\n", scene.name);
+    fmt::print(out, "lattice          {} x {} x {} ({} cells; {} cells per a0, H = {:.4g} cells)\n",
+               channel.nx, channel.ny, channel.nz,
+               static_cast<long>(channel.nx) * channel.ny * channel.nz, u.a0, u.half_width);
+    fmt::print(out, "viscosity        nu = {:.6g}, tau = {:.6g}\n", u.viscosity, u.tau);
+    fmt::print(out, "velocity         Vmax = {:.6g}, peak bound {:.6g} (Mach {:.3g})\n",
+               u.max_velocity, u.peak_velocity, u.mach);
+    fmt::print(out, "shear rate       {:.6g} per step, {:.6g} steps per unit t*\n", u.shear_rate,
+               u.steps_per_t_star);
+    if (u.body_force0 > 0.0)
+        fmt::print(out, "body force       F0 = {:.6g} (dp0/dz = -F0)\n", u.body_force0);
+    if (u.pulsatile())
+        fmt::print(out,
+                   "pulsation        A = {:.4g}, omega = {:.6g} per step, {:.1f} steps per "
+                   "period, Womersley alpha = {:.4g}\n",
+                   u.amplitude, u.omega, 2.0 * std::numbers::pi / u.omega, u.womersley);
+    fmt::print(out, "run              {} steps to t* = {:.6g}, sample every {} steps\n", u.n_steps,
+               scene.run.t_star_end, u.sample_interval);
+}
+
+void print_stages(const std::vector<std::string>& stages, std::ostream& out)
+{
+    fmt::print(out, "active stages:\n");
+    for (const auto& stage : stages)
+        fmt::print(out, "  - {}\n", stage);
+}
+
+/// Phase lag (degrees) and amplitude ratio of the flow rate against the exact one over
+/// the last whole period of the samples; NaN where the run is shorter than a period.
+struct PeriodComparison {
+    double phase_lag_deg = std::nan("");
+    double amplitude_ratio = std::nan("");
+    double l2_error_max = std::nan("");
+    double l2_error_mean = std::nan("");
+};
+
+PeriodComparison compare_last_period(const std::vector<FlowSample>& samples,
+                                     const io::LatticeUnits& u)
+{
+    PeriodComparison c;
+    if (samples.empty())
+        return c;
+    const double period = u.pulsatile() ? 2.0 * std::numbers::pi / u.omega : 0.0;
+    const double t_end = static_cast<double>(samples.back().step);
+    std::vector<double> t, q, qe;
+    double sum = 0.0, worst = 0.0;
+    for (const FlowSample& s : samples)
+        if (u.pulsatile() ? s.step >= t_end - period : &s == &samples.back()) {
+            t.push_back(static_cast<double>(s.step));
+            q.push_back(s.flow_rate);
+            qe.push_back(s.flow_rate_exact);
+            sum += s.l2_error;
+            worst = std::max(worst, s.l2_error);
+        }
+    c.l2_error_mean = sum / static_cast<double>(t.size());
+    c.l2_error_max = worst;
+    if (u.pulsatile() && t_end >= period && t.size() >= 8 && std::isfinite(qe.front())) {
+        const auto h = analysis::first_harmonic(t.data(), q.data(), static_cast<int>(t.size()),
+                                                u.omega);
+        const auto he = analysis::first_harmonic(t.data(), qe.data(), static_cast<int>(t.size()),
+                                                 u.omega);
+        double lag = (he.phase - h.phase) * 180.0 / std::numbers::pi;
+        lag = std::remainder(lag, 360.0);
+        c.phase_lag_deg = lag;
+        c.amplitude_ratio = h.amplitude / he.amplitude;
+    }
+    return c;
+}
+
+template <class Real>
+int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
+{
+    FluidSimulation<Real> sim(scene);
+    const io::LatticeUnits& u = sim.units();
+    print_parameters(scene, u, sim.channel(), log);
+    print_stages(sim.stages(), log);
+
+    std::filesystem::create_directories(out_dir);
+    std::ofstream timeseries(out_dir + "/timeseries.csv");
+    std::ofstream profiles(out_dir + "/profiles.csv");
+    if (!timeseries || !profiles)
+        throw Error("cannot write into the output folder '" + out_dir + "'");
+    timeseries << "step,t_star,dpdz_star,flow_rate,flow_rate_exact,centreline_velocity,"
+                  "centreline_velocity_exact,l2_error\n";
+    profiles << "t_star,r_over_R,u_z_over_Vmax,exact\n";
+
+    std::vector<FlowSample> samples;
+    const auto write_sample = [&] {
+        const FlowSample s = sim.sample();
+        if (!std::isfinite(s.max_velocity) || s.max_velocity > 0.5) {
+            fmt::print(log,
+                       "error: numerical blow-up at step {} (t* = {:.6g}): the largest lattice "
+                       "velocity is {}; the run stops\n",
+                       s.step, s.t_star, s.max_velocity);
+            return false;
+        }
+        samples.push_back(s);
+        timeseries << fmt::format("{},{},{},{},{},{},{},{}\n", s.step, csv_number(s.t_star),
+                                  csv_number(s.dpdz_star), csv_number(s.flow_rate),
+                                  csv_number(s.flow_rate_exact),
+                                  csv_number(s.centreline_velocity),
+                                  csv_number(s.centreline_velocity_exact),
+                                  csv_number(s.l2_error));
+        return true;
+    };
+    const auto write_profile = [&] {
+        const FlowProfile p = sim.profile();
+        for (std::size_t b = 0; b < p.coordinate.size(); ++b)
+            profiles << fmt::format("{},{},{},{}\n", csv_number(p.t_star),
+                                    csv_number(p.coordinate[b]), csv_number(p.velocity[b]),
+                                    csv_number(p.exact[b]));
+    };
+
+    if (!write_sample())
+        return exit_blow_up;
+    write_profile();
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    auto last_progress = start;
+    double stepping_seconds = 0.0;
+    bool blew_up = false;
+    while (sim.step() < u.n_steps) {
+        const long chunk_end = std::min(
+            u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
+        const auto chunk_start = clock::now();
+        while (sim.step() < chunk_end)
+            sim.advance();
+        memory::synchronize();
+        stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
+        if (!write_sample()) {
+            blew_up = true;
+            break;
+        }
+        if (sim.step() % u.profile_interval == 0 || sim.step() == u.n_steps)
+            write_profile();
+        const auto now = clock::now();
+        if (std::chrono::duration<double>(now - last_progress).count() >=
+            scene.run.progress_every) {
+            const double mlups = 1e-6 * static_cast<double>(sim.n_fluid_cells()) *
+                                 static_cast<double>(sim.step()) / stepping_seconds;
+            const double elapsed = std::chrono::duration<double>(now - start).count();
+            const double eta = elapsed / static_cast<double>(sim.step()) *
+                               static_cast<double>(u.n_steps - sim.step());
+            fmt::print(log, "step {:>9}/{}  t* = {:<10.5g} MLUPS = {:<9.1f} ETA {:.0f} s\n",
+                       sim.step(), u.n_steps, sim.t_star(), mlups, eta);
+            log.flush();
+            last_progress = now;
+        }
+    }
+    const double wall = std::chrono::duration<double>(clock::now() - start).count();
+    const double mlups = stepping_seconds > 0.0
+                             ? 1e-6 * static_cast<double>(sim.n_fluid_cells()) *
+                                   static_cast<double>(sim.step()) / stepping_seconds
+                             : 0.0;
+    const PeriodComparison cmp = compare_last_period(samples, u);
+    const DeviceInfo device = query_device();
+
+    std::ofstream summary(out_dir + "/summary.json");
+    summary << "{\n";
+    summary << "  \"scene\": " << json_string(scene.name) << ",\n";
+    summary << "  \"status\": " << json_string(blew_up ? "blow-up" : "done") << ",\n";
+    summary << "  \"device\": " << json_string(device.backend + ": " + device.name) << ",\n";
+    summary << "  \"precision\": " << json_string(io::to_string(scene.numerics.precision))
+            << ",\n";
+    summary << "  \"lattice\": [" << sim.channel().nx << ", " << sim.channel().ny << ", "
+            << sim.channel().nz << "],\n";
+    summary << "  \"fluid_cells\": " << sim.n_fluid_cells() << ",\n";
+    summary << "  \"derived\": {\"viscosity\": " << json_number(u.viscosity)
+            << ", \"tau\": " << json_number(u.tau)
+            << ", \"max_velocity\": " << json_number(u.max_velocity)
+            << ", \"mach\": " << json_number(u.mach)
+            << ", \"shear_rate\": " << json_number(u.shear_rate)
+            << ", \"steps_per_t_star\": " << json_number(u.steps_per_t_star)
+            << ", \"body_force0\": " << json_number(u.body_force0)
+            << ", \"omega\": " << json_number(u.omega)
+            << ", \"womersley\": " << json_number(u.womersley) << "},\n";
+    summary << "  \"active_stages\": [";
+    for (std::size_t i = 0; i < sim.stages().size(); ++i)
+        summary << (i ? ", " : "") << json_string(sim.stages()[i]);
+    summary << "],\n";
+    summary << "  \"steps\": " << sim.step() << ",\n";
+    summary << "  \"t_star\": " << json_number(sim.t_star()) << ",\n";
+    summary << "  \"wall_time_s\": " << json_number(wall) << ",\n";
+    summary << "  \"mlups\": " << json_number(mlups) << ",\n";
+    summary << "  \"last_period\": {\"l2_error_mean\": " << json_number(cmp.l2_error_mean)
+            << ", \"l2_error_max\": " << json_number(cmp.l2_error_max)
+            << ", \"flow_rate_phase_lag_deg\": " << json_number(cmp.phase_lag_deg)
+            << ", \"flow_rate_amplitude_ratio\": " << json_number(cmp.amplitude_ratio) << "},\n";
+    summary << "  \"scene_text\": " << json_string(scene.text) << "\n";
+    summary << "}\n";
+
+    fmt::print(log, "{} after {} steps, t* = {:.6g}: wall {:.2f} s, {:.1f} MLUPS", 
+               blew_up ? "stopped" : "done", sim.step(), sim.t_star(), wall, mlups);
+    if (std::isfinite(cmp.l2_error_mean))
+        fmt::print(log, ", L2 error {:.3e}", cmp.l2_error_mean);
+    fmt::print(log, "\noutputs in {}\n", out_dir);
+    return blew_up ? exit_blow_up : exit_done;
+}
+
+} // namespace
+
+int run_scene(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
+{
+    if (scene.numerics.precision == io::Precision::fp32)
+        return run_with<float>(scene, out_dir, log);
+    return run_with<double>(scene, out_dir, log);
+}
+
+int check_scene(const io::Scene& scene, std::ostream& out)
+{
+    // Builds the simulation (geometry, wall links, lattice) without stepping it, so that
+    // every error a run would meet at setup shows here.
+    if (scene.numerics.precision == io::Precision::fp32) {
+        const FluidSimulation<float> sim(scene);
+        print_parameters(scene, sim.units(), sim.channel(), out);
+        print_stages(sim.stages(), out);
+    } else {
+        const FluidSimulation<double> sim(scene);
+        print_parameters(scene, sim.units(), sim.channel(), out);
+        print_stages(sim.stages(), out);
+    }
+    return exit_done;
+}
+
+} // namespace capflow::app

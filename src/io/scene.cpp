@@ -1,0 +1,285 @@
+#include "capflow/io/scene.hpp"
+
+#include "capflow/core/error.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+namespace capflow::io {
+
+namespace {
+
+std::string format_number(double value)
+{
+    std::ostringstream out;
+    out << value;
+    return out.str();
+}
+
+/// Reads the keys of one section and remembers which were used, so that
+/// finish() can reject the rest.
+class SectionReader {
+public:
+    SectionReader(const toml::table* table, std::string section)
+        : m_table(table), m_section(std::move(section))
+    {
+    }
+
+    std::string key(const std::string& name) const { return m_section + "." + name; }
+
+    std::optional<double> number(const std::string& name)
+    {
+        const toml::node* node = find(name);
+        if (node == nullptr)
+            return std::nullopt;
+        if (const auto v = node->value<double>(); v && (node->is_floating_point() || node->is_integer()))
+            return *v;
+        throw InputError(key(name), "must be a number");
+    }
+
+    double number(const std::string& name, double fallback, double low, double high,
+                  bool low_open = false)
+    {
+        const double value = number(name).value_or(fallback);
+        check_range(name, value, low, high, low_open);
+        return value;
+    }
+
+    std::optional<std::string> text(const std::string& name)
+    {
+        const toml::node* node = find(name);
+        if (node == nullptr)
+            return std::nullopt;
+        if (const auto v = node->value<std::string>(); v && node->is_string())
+            return *v;
+        throw InputError(key(name), "must be a string");
+    }
+
+    std::string choice(const std::string& name, const std::string& fallback,
+                       const std::set<std::string>& allowed)
+    {
+        const std::string value = text(name).value_or(fallback);
+        if (allowed.count(value) == 0) {
+            std::string list;
+            for (const auto& option : allowed)
+                list += (list.empty() ? "" : " | ") + option;
+            throw InputError(key(name), "'" + value + "' is not one of " + list);
+        }
+        return value;
+    }
+
+    int integer(const std::string& name, int fallback, int low, int high)
+    {
+        const toml::node* node = find(name);
+        int value = fallback;
+        if (node != nullptr) {
+            if (!node->is_integer())
+                throw InputError(key(name), "must be an integer");
+            value = static_cast<int>(*node->value<std::int64_t>());
+        }
+        if (value < low || value > high)
+            throw InputError(key(name), "is " + std::to_string(value) + "; allowed range [" +
+                                            std::to_string(low) + ", " + std::to_string(high) +
+                                            "]");
+        return value;
+    }
+
+    void check_range(const std::string& name, double value, double low, double high,
+                     bool low_open = false) const
+    {
+        const bool below = low_open ? !(value > low) : !(value >= low);
+        if (below || !(value <= high) || !std::isfinite(value))
+            throw InputError(key(name), "is " + format_number(value) + "; allowed range " +
+                                            (low_open ? "(" : "[") + format_number(low) + ", " +
+                                            format_number(high) + "]");
+    }
+
+    /// Every key of the section must have been read.
+    void finish() const
+    {
+        if (m_table == nullptr)
+            return;
+        for (const auto& [name, node] : *m_table)
+            if (m_used.count(std::string(name.str())) == 0)
+                throw InputError(key(std::string(name.str())),
+                                 "unknown key (see docs/scenes.md for the keys of [" + m_section +
+                                     "])");
+    }
+
+private:
+    const toml::node* find(const std::string& name)
+    {
+        m_used.insert(name);
+        return m_table == nullptr ? nullptr : m_table->get(name);
+    }
+
+    const toml::table* m_table;
+    std::string m_section;
+    std::set<std::string> m_used;
+};
+
+const toml::table* section(const toml::table& root, const std::string& name)
+{
+    const toml::node* node = root.get(name);
+    if (node == nullptr)
+        return nullptr;
+    if (!node->is_table())
+        throw InputError(name, "must be a table [" + name + "]");
+    return node->as_table();
+}
+
+ChannelScene read_channel(SectionReader& r)
+{
+    ChannelScene c;
+    c.shape = geometry::parse_shape(r.choice("shape", "tube", {"tube", "plates", "duct"}));
+    c.radius_over_a0 = r.number("radius_over_a0", c.radius_over_a0, 0.25, 1000.0);
+    c.length_over_a0 = r.number("length_over_a0", c.length_over_a0, 0.0, 1e5, true);
+    c.width_over_a0 = r.number("width_over_a0");
+    if (c.width_over_a0) {
+        if (c.shape == geometry::Shape::tube)
+            throw InputError(r.key("width_over_a0"), "applies to plates and duct, not to a tube");
+        r.check_range("width_over_a0", *c.width_over_a0, 0.0, 1e5, true);
+    } else if (c.shape == geometry::Shape::plates) {
+        throw InputError(r.key("width_over_a0"),
+                         "is required for plates (the periodic extent along x, in a0)");
+    }
+    c.cells_per_a0 = r.integer("cells_per_a0", c.cells_per_a0, 1, 512);
+    c.wall = r.choice("wall", "bouzidi", {"bounce-back", "bouzidi"}) == "bouzidi"
+                 ? lbm::WallRuleKind::bouzidi
+                 : lbm::WallRuleKind::bounce_back;
+    return c;
+}
+
+FlowScene read_flow(SectionReader& r, const ChannelScene& channel)
+{
+    FlowScene f;
+    f.drive = r.choice("drive", "pressure", {"pressure", "shear"}) == "shear" ? DriveKind::shear
+                                                                               : DriveKind::pressure;
+    if (f.drive == DriveKind::shear && channel.shape != geometry::Shape::plates)
+        throw InputError(r.key("drive"), "'shear' needs channel.shape = \"plates\"");
+    f.reynolds = r.number("Re", f.reynolds, 0.0, 5000.0, true);
+    f.pulsation_frequency = r.number("pulsation_frequency", 0.0, 0.0, 100.0);
+    f.pulsation_amplitude = r.number("pulsation_amplitude", 0.0, -10.0, 10.0);
+    if (f.drive == DriveKind::shear && (f.pulsation_frequency != 0.0 || f.pulsation_amplitude != 0.0))
+        throw InputError(r.key("pulsation_amplitude"),
+                         "a shear drive is steady: pulsation_frequency and pulsation_amplitude "
+                         "must be 0");
+    f.max_velocity = r.number("max_velocity");
+    f.tau = r.number("tau");
+    if (f.max_velocity && f.tau)
+        throw InputError(r.key("tau"), "give either flow.max_velocity or flow.tau, not both");
+    if (f.max_velocity)
+        r.check_range("max_velocity", *f.max_velocity, 0.0, 0.2, true);
+    if (f.tau)
+        r.check_range("tau", *f.tau, 0.505, 10.0);
+    if (!f.max_velocity && !f.tau)
+        f.max_velocity = 0.05;
+    f.initial = r.choice("initial", "developed", {"developed", "rest"}) == "rest"
+                    ? InitialFlow::rest
+                    : InitialFlow::developed;
+    const bool pulsatile = f.pulsation_amplitude != 0.0 && f.pulsation_frequency > 0.0;
+    if (f.initial == InitialFlow::developed && channel.shape == geometry::Shape::duct && pulsatile)
+        throw InputError(r.key("initial"),
+                         "'developed' needs an exact solution, which a pulsatile duct lacks: "
+                         "use \"rest\"");
+    return f;
+}
+
+NumericsScene read_numerics(SectionReader& r)
+{
+    NumericsScene n;
+    const std::string collision = r.choice("collision", "trt", {"bgk", "trt", "mrt"});
+    n.collision = collision == "bgk"   ? lbm::CollisionKind::bgk
+                  : collision == "trt" ? lbm::CollisionKind::trt
+                                       : lbm::CollisionKind::mrt;
+    n.trt_magic = r.number("trt_magic", n.trt_magic, 0.0, 1.0, true);
+    n.precision = r.choice("precision", "fp64", {"fp32", "fp64"}) == "fp32" ? Precision::fp32
+                                                                            : Precision::fp64;
+    return n;
+}
+
+RunScene read_run(SectionReader& r)
+{
+    RunScene run;
+    run.t_star_end = r.number("t_star_end", run.t_star_end, 0.0, 1e7, true);
+    run.sample_every = r.number("sample_every", run.t_star_end / 100.0, 0.0, run.t_star_end, true);
+    run.profile_every =
+        r.number("profile_every", run.t_star_end / 10.0, 0.0, run.t_star_end, true);
+    run.progress_every = r.number("progress_every", run.progress_every, 0.0, 1e6, true);
+    return run;
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name)
+{
+    toml::table root;
+    try {
+        root = toml::parse(text, name);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream where;
+        where << e.source().begin;
+        throw InputError(name, std::string("TOML syntax: ") + std::string(e.description()) +
+                                   " at " + where.str());
+    }
+    for (const auto& [key, node] : root) {
+        const std::string k(key.str());
+        if (k == "capsule")
+            throw InputError("capsule", "capsules are not implemented in this version of "
+                                        "capflow yet (fluid-only scenes)");
+        if (k != "channel" && k != "flow" && k != "numerics" && k != "run")
+            throw InputError(k, "unknown section (allowed: [channel] [flow] [numerics] [run])");
+    }
+    Scene scene;
+    scene.name = name;
+    scene.text = text;
+    SectionReader channel(section(root, "channel"), "channel");
+    scene.channel = read_channel(channel);
+    channel.finish();
+    SectionReader flow(section(root, "flow"), "flow");
+    scene.flow = read_flow(flow, scene.channel);
+    flow.finish();
+    SectionReader numerics(section(root, "numerics"), "numerics");
+    scene.numerics = read_numerics(numerics);
+    numerics.finish();
+    SectionReader run(section(root, "run"), "run");
+    scene.run = read_run(run);
+    run.finish();
+    return scene;
+}
+
+Scene read_scene(const std::string& path)
+{
+    std::ifstream file(path);
+    if (!file)
+        throw InputError(path, "cannot open the scene file");
+    std::stringstream buffer;
+    buffer << file.rdbuf();
+    return parse_scene(buffer.str(), path);
+}
+
+std::string to_string(lbm::CollisionKind kind)
+{
+    switch (kind) {
+    case lbm::CollisionKind::bgk: return "bgk";
+    case lbm::CollisionKind::trt: return "trt";
+    default: return "mrt";
+    }
+}
+
+std::string to_string(lbm::WallRuleKind kind)
+{
+    return kind == lbm::WallRuleKind::bouzidi ? "bouzidi" : "bounce-back";
+}
+
+std::string to_string(Precision precision)
+{
+    return precision == Precision::fp32 ? "fp32" : "fp64";
+}
+
+} // namespace capflow::io

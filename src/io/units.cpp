@@ -1,0 +1,112 @@
+#include "capflow/io/units.hpp"
+
+#include "capflow/core/error.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace capflow::io {
+
+namespace {
+
+std::string str(double value)
+{
+    std::ostringstream out;
+    out.precision(6);
+    out << value;
+    return out.str();
+}
+
+} // namespace
+
+LatticeUnits derive_units(const Scene& scene)
+{
+    const ChannelScene& c = scene.channel;
+    const FlowScene& f = scene.flow;
+    LatticeUnits u;
+    u.a0 = c.cells_per_a0;
+    u.half_width = c.radius_over_a0 * c.cells_per_a0;
+    if (u.half_width < 2.0)
+        throw InputError("channel.cells_per_a0",
+                         "gives a half-width of " + str(u.half_width) +
+                             " cells; at least 2 cells are needed (raise cells_per_a0 or "
+                             "radius_over_a0)");
+    if (std::lround(c.length_over_a0 * c.cells_per_a0) < 1)
+        throw InputError("channel.length_over_a0", "gives less than one cell along z");
+
+    const geometry::Channel channel = geometry::make_channel(
+        c.shape, u.half_width, c.width_over_a0.value_or(2.0 * c.radius_over_a0) * c.cells_per_a0,
+        1);
+    if (f.drive == DriveKind::pressure) {
+        const double diameter = 2.0 * u.half_width;
+        if (f.tau) {
+            u.viscosity = (*f.tau - 0.5) / 3.0;
+            u.max_velocity = f.reynolds * u.viscosity / diameter;
+        } else {
+            u.max_velocity = *f.max_velocity;
+            u.viscosity = u.max_velocity * diameter / f.reynolds;
+        }
+        u.shear_rate = u.max_velocity / (4.0 * u.half_width);
+        u.body_force0 = u.max_velocity * u.viscosity /
+                        (geometry::centre_velocity_coefficient(channel) * u.half_width *
+                         u.half_width);
+        u.amplitude = f.pulsation_amplitude;
+        u.omega = 2.0 * std::numbers::pi * f.pulsation_frequency * u.shear_rate;
+        u.peak_velocity = (1.0 + std::abs(u.amplitude)) * u.max_velocity;
+    } else {
+        if (f.tau) {
+            u.viscosity = (*f.tau - 0.5) / 3.0;
+            u.max_velocity = f.reynolds * u.viscosity * u.half_width / (u.a0 * u.a0);
+        } else {
+            u.max_velocity = *f.max_velocity;
+            u.viscosity = u.max_velocity / u.half_width * u.a0 * u.a0 / f.reynolds;
+        }
+        u.shear_rate = u.max_velocity / u.half_width;
+        u.peak_velocity = u.max_velocity;
+    }
+    u.tau = 3.0 * u.viscosity + 0.5;
+    u.steps_per_t_star = 1.0 / u.shear_rate;
+    u.womersley = u.omega > 0.0 ? u.half_width * std::sqrt(u.omega / u.viscosity) : 0.0;
+    u.mach = u.peak_velocity * std::sqrt(3.0);
+
+    const std::string how = f.tau ? "flow.tau" : "flow.max_velocity";
+    if (u.tau < tau_min || u.tau > tau_max)
+        throw InputError(how, "gives tau = " + str(u.tau) + " (from Re = " + str(f.reynolds) +
+                                  ", " + str(2.0 * u.half_width) +
+                                  " cells across); allowed range [" + str(tau_min) + ", " +
+                                  str(tau_max) + "]: change max_velocity, tau or the resolution");
+    if (u.peak_velocity > peak_velocity_max)
+        throw InputError(how, "gives a peak lattice velocity (1 + |A|) Vmax = " +
+                                  str(u.peak_velocity) + " (Mach " + str(u.mach) +
+                                  "); allowed at most " + str(peak_velocity_max) +
+                                  " (Mach 0.35): lower max_velocity or tau");
+    if (u.pulsatile()) {
+        const double steps_per_period = 2.0 * std::numbers::pi / u.omega;
+        if (steps_per_period < steps_per_period_min)
+            throw InputError("flow.pulsation_frequency",
+                             "gives " + str(steps_per_period) +
+                                 " steps per period; at least " + str(steps_per_period_min) +
+                                 " are needed: lower f* or max_velocity, or raise the "
+                                 "resolution");
+    }
+    u.n_steps = std::lround(scene.run.t_star_end * u.steps_per_t_star);
+    u.sample_interval = std::max(1L, std::lround(scene.run.sample_every * u.steps_per_t_star));
+    u.profile_interval = std::max(1L, std::lround(scene.run.profile_every * u.steps_per_t_star));
+    return u;
+}
+
+geometry::Channel make_channel(const Scene& scene, const LatticeUnits& units)
+{
+    const ChannelScene& c = scene.channel;
+    const double width = c.width_over_a0.value_or(2.0 * c.radius_over_a0) * c.cells_per_a0;
+    const int nz = static_cast<int>(std::lround(c.length_over_a0 * c.cells_per_a0));
+    geometry::Channel channel = geometry::make_channel(c.shape, units.half_width, width, nz);
+    if (scene.flow.drive == DriveKind::shear) {
+        channel.upper_wall_velocity = units.max_velocity;
+        channel.lower_wall_velocity = -units.max_velocity;
+    }
+    return channel;
+}
+
+} // namespace capflow::io

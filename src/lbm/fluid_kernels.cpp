@@ -1,0 +1,130 @@
+#include "capflow/lbm/fluid_kernels.hpp"
+
+#include "capflow/core/error.hpp"
+#include "capflow/core/launch.hpp"
+#include "capflow/lbm/kernels/equilibrium.hpp"
+#include "stream_collide_launch.hpp"
+
+namespace capflow::lbm {
+
+template <class Real>
+StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKind wall,
+                                            bool with_force_field, bool generic)
+{
+    if (generic)
+        return detail::select_generic<Real>();
+    switch (collision) {
+    case CollisionKind::bgk: return detail::select_bgk<Real>(wall, with_force_field);
+    case CollisionKind::trt: return detail::select_trt<Real>(wall, with_force_field);
+    default: return detail::select_mrt<Real>(wall, with_force_field);
+    }
+}
+
+std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool with_force_field,
+                                bool generic)
+{
+    if (generic)
+        return "stream_collide<runtime collision, runtime wall, force field>";
+    const char* c = collision == CollisionKind::bgk   ? "bgk"
+                    : collision == CollisionKind::trt ? "trt"
+                                                      : "mrt";
+    const char* w = wall == WallRuleKind::bouzidi ? "bouzidi" : "bounce-back";
+    return std::string("stream_collide<") + c + ", " + w + ", " +
+           (with_force_field ? "force field" : "uniform force") + ">";
+}
+
+template <class Real>
+void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
+                     Real* density_deviation, Real* velocity)
+{
+    const Real* f = lattice.populations();
+    const LatticeView<Real> v = lattice.view(wall);
+    const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
+    const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
+    for_each(lattice.n_cells(), [=] CAPFLOW_HD(Index cell) {
+        const Index n = v.n_cells;
+        const Index slice_node = cell % v.shape.n_slice();
+        if (v.kind[slice_node] == 0) {
+            density_deviation[cell] = 0;
+            velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
+            return;
+        }
+        Real g[n_velocities];
+        pull<RuntimeWallRule>(f, v, cell, g);
+        Real fx = bx, fy = by, fz = bz;
+        if (force != nullptr) {
+            fx += force[cell];
+            fy += force[n + cell];
+            fz += force[2 * n + cell];
+        }
+        const Moments<Real> m = moments_of(g, fx, fy, fz);
+        density_deviation[cell] = m.density_deviation;
+        velocity[cell] = m.ux;
+        velocity[n + cell] = m.uy;
+        velocity[2 * n + cell] = m.uz;
+    });
+}
+
+template <class Real>
+void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
+                            const Real* body_force)
+{
+    if (static_cast<Index>(uz_slice.size()) != lattice.shape().n_slice())
+        throw Error("initialise_equilibrium: the velocity slice does not match the lattice");
+    Real* f = lattice.populations();
+    const Real* uz = uz_slice.data();
+    const Index n = lattice.n_cells(), n_slice = lattice.shape().n_slice();
+    const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
+    for_each(n, [=] CAPFLOW_HD(Index cell) {
+        Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by,
+                        uz[cell % n_slice] - Real(0.5) * bz};
+        CAPFLOW_UNROLL
+        for (int q = 0; q < n_velocities; ++q)
+            f[q * n + cell] = equilibrium_shifted(q, m);
+    });
+}
+
+template <class Real>
+double total_density_deviation(const Lattice<Real>& lattice)
+{
+    const Real* f = lattice.populations();
+    const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
+    return reduce(lattice.n_cells(), 0.0, [=] CAPFLOW_HD(Index cell) {
+        if (v.kind[cell % v.shape.n_slice()] == 0)
+            return 0.0;
+        double sum = 0.0;
+        CAPFLOW_UNROLL
+        for (int q = 0; q < n_velocities; ++q)
+            sum += static_cast<double>(f[q * v.n_cells + cell]);
+        return sum;
+    });
+}
+
+template <class Real>
+void shift_density(Lattice<Real>& lattice, double delta)
+{
+    Real* f = lattice.populations();
+    const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
+    for_each(lattice.n_cells(), [=] CAPFLOW_HD(Index cell) {
+        if (v.kind[cell % v.shape.n_slice()] == 0)
+            return;
+        CAPFLOW_UNROLL
+        for (int q = 0; q < n_velocities; ++q)
+            f[q * v.n_cells + cell] += static_cast<Real>(weight(q) * delta);
+    });
+}
+
+#define CAPFLOW_INSTANTIATE(Real)                                                                  \
+    template StreamCollideFn<Real> select_stream_collide<Real>(CollisionKind, WallRuleKind, bool,  \
+                                                               bool);                              \
+    template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
+                                        Real*);                                                    \
+    template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
+                                               const Real*);                     \
+    template double total_density_deviation<Real>(const Lattice<Real>&);                           \
+    template void shift_density<Real>(Lattice<Real>&, double);
+CAPFLOW_INSTANTIATE(float)
+CAPFLOW_INSTANTIATE(double)
+#undef CAPFLOW_INSTANTIATE
+
+} // namespace capflow::lbm

@@ -1,0 +1,72 @@
+#include "capflow/lbm/lattice.hpp"
+
+#include "capflow/core/error.hpp"
+#include "capflow/core/launch.hpp"
+#include "capflow/lbm/d3q19.hpp"
+
+namespace capflow::lbm {
+
+namespace {
+
+template <class Real>
+std::vector<Real> wall_terms(const SliceBoundary& b)
+{
+    // 6 w_q c_q.u_w per link, in the order of the link arrays (q ascending per node).
+    std::vector<Real> terms;
+    terms.reserve(b.fraction.size());
+    for (std::size_t s = 0; s < b.kind.size(); ++s)
+        for (int q = 1; q < n_velocities; ++q)
+            if ((b.link_mask[s] >> q) & 1u) {
+                const std::size_t link = terms.size();
+                terms.push_back(
+                    static_cast<Real>(6.0 * weight(q) * cz(q) * b.wall_velocity_z[link]));
+            }
+    return terms;
+}
+
+template <class Real>
+std::vector<Real> to_real(const std::vector<double>& values)
+{
+    return std::vector<Real>(values.begin(), values.end());
+}
+
+} // namespace
+
+template <class Real>
+Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
+                       bool with_force_field)
+    : m_shape(shape), m_kind(boundary.kind), m_link_mask(boundary.link_mask),
+      m_link_offset(boundary.link_offset), m_link_fraction(to_real<Real>(boundary.fraction)),
+      m_link_wall_term(wall_terms<Real>(boundary))
+{
+    if (static_cast<Index>(boundary.kind.size()) != shape.n_slice())
+        throw Error("Lattice: slice boundary data does not match the lattice shape");
+    const auto n = static_cast<std::size_t>(shape.n_cells());
+    m_f[0] = DeviceBuffer<Real>(n_velocities * n);
+    m_f[1] = DeviceBuffer<Real>(n_velocities * n);
+    if (with_force_field) {
+        m_force = DeviceBuffer<Real>(3 * n);
+        Real* force = m_force.data();
+        for_each(static_cast<Index>(3 * n), [=] CAPFLOW_HD(Index i) { force[i] = Real(0); });
+    }
+}
+
+template <class Real>
+LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
+{
+    LatticeView<Real> v;
+    v.shape = m_shape;
+    v.n_cells = m_shape.n_cells();
+    v.kind = m_kind.data();
+    v.link_mask = m_link_mask.data();
+    v.link_offset = m_link_offset.data();
+    v.link_fraction = m_link_fraction.data();
+    v.link_wall_term = m_link_wall_term.data();
+    v.wall_rule = rule;
+    return v;
+}
+
+template class Lattice<float>;
+template class Lattice<double>;
+
+} // namespace capflow::lbm

@@ -1,0 +1,44 @@
+#pragma once
+// Launch of the fused kernel for one combination; included by the translation
+// units that instantiate the combinations (one per collision operator, so that
+// the build compiles them in parallel).
+
+#include "capflow/core/launch.hpp"
+#include "capflow/lbm/fluid_kernels.hpp"
+#include "capflow/lbm/kernels/stream_collide.hpp"
+
+namespace capflow::lbm::detail {
+
+template <class Real, class Collision, class WallRule, ForceField field>
+void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in)
+{
+    StreamCollideCell<Real, Collision, WallRule, field> cell{
+        lattice.populations(), lattice.next_populations(),
+        lattice.view(in.wall_rule), in.rates,
+        in.body_force[0], in.body_force[1], in.body_force[2],
+        field == ForceField::per_cell ? lattice.force_field() : nullptr};
+    for_each(lattice.n_cells(), cell);
+}
+
+template <class Real, class Collision>
+StreamCollideFn<Real> select_for_collision(WallRuleKind wall, bool with_force_field)
+{
+    if (wall == WallRuleKind::bouzidi)
+        return with_force_field
+                   ? &launch_stream_collide<Real, Collision, BouzidiWall, ForceField::per_cell>
+                   : &launch_stream_collide<Real, Collision, BouzidiWall, ForceField::none>;
+    return with_force_field
+               ? &launch_stream_collide<Real, Collision, BounceBackWall, ForceField::per_cell>
+               : &launch_stream_collide<Real, Collision, BounceBackWall, ForceField::none>;
+}
+
+template <class Real>
+StreamCollideFn<Real> select_bgk(WallRuleKind wall, bool with_force_field);
+template <class Real>
+StreamCollideFn<Real> select_trt(WallRuleKind wall, bool with_force_field);
+template <class Real>
+StreamCollideFn<Real> select_mrt(WallRuleKind wall, bool with_force_field);
+template <class Real>
+StreamCollideFn<Real> select_generic();
+
+} // namespace capflow::lbm::detail
