@@ -1,1 +1,39 @@
+# Tests mirror the layers; labels: unit, validation, gpu (ctest -L ...).
+include(GoogleTest)
 
+function(capflow_test name label)
+  cmake_parse_arguments(ARG "DEVICE" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name})
+  if(ARG_DEVICE)
+    capflow_device_sources(${name} ${ARG_SOURCES})
+  else()
+    target_sources(${name} PRIVATE ${ARG_SOURCES})
+  endif()
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp LIBS capflow_core)
+capflow_test(test_lbm unit DEVICE SOURCES lbm/test_d3q19.cpp lbm/test_collision.cpp
+             LIBS capflow_lbm)
+capflow_test(test_geometry unit SOURCES geometry/test_wall_links.cpp LIBS capflow_geometry)
+capflow_test(test_analysis unit SOURCES analysis/test_exact_flow.cpp LIBS capflow_analysis)
+capflow_test(test_io unit SOURCES io/test_scene.cpp io/test_units.cpp LIBS capflow_io)
+capflow_test(test_validation validation
+             SOURCES validation/test_poiseuille.cpp validation/test_womersley.cpp
+                     validation/test_couette.cpp
+             LIBS capflow_app)
+
+# The command line: exit codes and messages of bad input, and a short demo-sized run.
+add_test(NAME cli.bad_tau COMMAND capflow check ${PROJECT_SOURCE_DIR}/tests/io/scenes/bad_tau.toml)
+set_tests_properties(cli.bad_tau PROPERTIES LABELS unit WILL_FAIL FALSE
+  PASS_REGULAR_EXPRESSION "flow.tau.*allowed range")
+add_test(NAME cli.unknown_key COMMAND capflow check
+         ${PROJECT_SOURCE_DIR}/tests/io/scenes/unknown_key.toml)
+set_tests_properties(cli.unknown_key PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "channel.radius.*unknown key")
+add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
+set_tests_properties(cli.check_demo PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "active stages")

@@ -176,6 +176,8 @@ FlowSample FluidSimulation<Real>::sample() const
     s.centreline_velocity_exact =
         m_exact ? centre_exact / std::max(1L, n_centre) / m_units.max_velocity : not_a_number;
     s.l2_error = m_exact && exact2 > 0.0 ? std::sqrt(error2 / exact2) : not_a_number;
+    s.error_norm = m_exact ? std::sqrt(error2) : not_a_number;
+    s.exact_norm = m_exact ? std::sqrt(exact2) : not_a_number;
     s.max_velocity = umax;
     return s;
 }

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <set>
+#include <vector>
 #include <sstream>
 
 #define TOML_EXCEPTIONS 1
@@ -61,10 +63,10 @@ public:
     }
 
     std::string choice(const std::string& name, const std::string& fallback,
-                       const std::set<std::string>& allowed)
+                       const std::vector<std::string>& allowed)
     {
         const std::string value = text(name).value_or(fallback);
-        if (allowed.count(value) == 0) {
+        if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
             std::string list;
             for (const auto& option : allowed)
                 list += (list.empty() ? "" : " | ") + option;

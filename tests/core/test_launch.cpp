@@ -1,0 +1,58 @@
+// The launch layer: every index visited once, reductions exact and repeatable.
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/core/launch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <vector>
+
+namespace capflow {
+namespace {
+
+TEST(Launch, ForEachVisitsEveryIndexOnce)
+{
+    const Index n = 100003; // not a multiple of any block size
+    std::vector<int> poison(n, -7);
+    DeviceBuffer<int> out(poison);
+    int* data = out.data();
+    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
+    const std::vector<int> host = out.to_host();
+    for (Index i = 0; i < n; ++i)
+        ASSERT_EQ(host[i], static_cast<int>(i % 1000)) << "index " << i;
+}
+
+TEST(Launch, ReduceSumsIntegersExactly)
+{
+    // Integers below 2^53 add exactly in double, in any order: the sum must be exact.
+    const Index n = 1 << 20;
+    const double sum = reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); });
+    EXPECT_EQ(sum, 0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
+}
+
+TEST(Launch, ReduceRepeatsBitwise)
+{
+    // Non-associative sums must still repeat bitwise: the summation order is fixed.
+    const Index n = 777777;
+    const auto term = [=] CAPFLOW_HD(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); };
+    const double first = reduce(n, 0.0, term);
+    const double second = reduce(n, 0.0, term);
+    EXPECT_EQ(first, second);
+    EXPECT_NEAR(first, 14.14143, 1e-4); // harmonic number H_n = ln n + 0.5772 + 1/(2n)
+}
+
+TEST(DeviceBuffer, RoundTripAndMove)
+{
+    std::vector<double> values(1000);
+    std::iota(values.begin(), values.end(), 0.5);
+    DeviceBuffer<double> a(values);
+    DeviceBuffer<double> b(std::move(a));
+    EXPECT_TRUE(a.empty());
+    EXPECT_EQ(b.to_host(), values);
+    DeviceBuffer<double> c(values.size());
+    c.copy_from(b);
+    EXPECT_EQ(c.to_host(), values);
+}
+
+} // namespace
+} // namespace capflow

@@ -1,0 +1,103 @@
+// Scenes are strict: unknown keys, wrong types and out-of-range values are refused with
+// a message that names the key and the allowed range.
+#include "capflow/core/error.hpp"
+#include "capflow/io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace capflow::io {
+namespace {
+
+/// The InputError of parsing text, or a failure if it parses.
+std::string error_of(const std::string& text)
+{
+    try {
+        parse_scene(text, "test.toml");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no error for:\n" << text;
+    return {};
+}
+
+TEST(Scene, DefaultsAreThePapersTube)
+{
+    const Scene s = parse_scene("", "empty.toml");
+    EXPECT_EQ(s.channel.shape, geometry::Shape::tube);
+    EXPECT_DOUBLE_EQ(s.channel.radius_over_a0, 2.5);
+    EXPECT_EQ(s.channel.cells_per_a0, 16);
+    EXPECT_EQ(s.numerics.collision, lbm::CollisionKind::trt);
+    EXPECT_DOUBLE_EQ(*s.flow.max_velocity, 0.05);
+}
+
+TEST(Scene, ReadsEveryKey)
+{
+    const Scene s = parse_scene(R"(
+[channel]
+shape = "plates"
+radius_over_a0 = 4.0
+width_over_a0 = 8.0
+length_over_a0 = 6.0
+cells_per_a0 = 8
+wall = "bounce-back"
+[flow]
+drive = "shear"
+Re = 0.05
+max_velocity = 0.02
+initial = "rest"
+[numerics]
+collision = "mrt"
+trt_magic = 0.25
+precision = "fp32"
+[run]
+t_star_end = 5.0
+sample_every = 0.5
+profile_every = 1.0
+progress_every = 3.0
+)",
+                                "full.toml");
+    EXPECT_EQ(s.channel.shape, geometry::Shape::plates);
+    EXPECT_DOUBLE_EQ(*s.channel.width_over_a0, 8.0);
+    EXPECT_EQ(s.channel.wall, lbm::WallRuleKind::bounce_back);
+    EXPECT_EQ(s.flow.drive, DriveKind::shear);
+    EXPECT_EQ(s.flow.initial, InitialFlow::rest);
+    EXPECT_EQ(s.numerics.collision, lbm::CollisionKind::mrt);
+    EXPECT_EQ(s.numerics.precision, Precision::fp32);
+    EXPECT_DOUBLE_EQ(s.run.progress_every, 3.0);
+}
+
+TEST(Scene, RefusesUnknownKeysAndSections)
+{
+    EXPECT_NE(error_of("[channel]\nradius = 2.0\n").find("channel.radius"), std::string::npos);
+    EXPECT_NE(error_of("[fluid]\nRe = 1.0\n").find("unknown section"), std::string::npos);
+    EXPECT_NE(error_of("[capsule]\nCa = 0.1\n").find("capsule"), std::string::npos);
+}
+
+TEST(Scene, RefusesWrongTypesAndRanges)
+{
+    EXPECT_NE(error_of("[channel]\ncells_per_a0 = 2.5\n").find("must be an integer"),
+              std::string::npos);
+    EXPECT_NE(error_of("[channel]\nshape = \"cone\"\n").find("tube | plates | duct"),
+              std::string::npos);
+    const std::string tau = error_of("[flow]\ntau = 0.5\n");
+    EXPECT_NE(tau.find("flow.tau"), std::string::npos);
+    EXPECT_NE(tau.find("[0.505, 10]"), std::string::npos);
+    EXPECT_NE(error_of("[flow]\ntau = 0.8\nmax_velocity = 0.01\n").find("not both"),
+              std::string::npos);
+    EXPECT_NE(error_of("[flow]\nmax_velocity = 0.3\n").find("flow.max_velocity"),
+              std::string::npos);
+    EXPECT_NE(error_of("[channel]\nshape = \"plates\"\n").find("width_over_a0"),
+              std::string::npos);
+    EXPECT_NE(error_of("[flow]\ndrive = \"shear\"\n").find("plates"), std::string::npos);
+    EXPECT_NE(error_of("[channel]\nlength_over_a0 = -1.0\n").find("(0, "), std::string::npos);
+}
+
+TEST(Scene, ReportsTomlSyntaxErrors)
+{
+    EXPECT_NE(error_of("[channel\n").find("TOML syntax"), std::string::npos);
+}
+
+} // namespace
+} // namespace capflow::io
