@@ -3,7 +3,7 @@
 # nvcc with the CUDA backend, by the C++ compiler otherwise (no .cu twins).
 
 add_library(capflow_options INTERFACE)
-target_compile_features(capflow_options INTERFACE cxx_std_20)
+
 target_compile_options(capflow_options INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow>
   $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr

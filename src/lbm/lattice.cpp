@@ -46,8 +46,7 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
     m_f[1] = DeviceBuffer<Real>(n_velocities * n);
     if (with_force_field) {
         m_force = DeviceBuffer<Real>(3 * n);
-        Real* force = m_force.data();
-        for_each(static_cast<Index>(3 * n), [=] CAPFLOW_HD(Index i) { force[i] = Real(0); });
+        fill(m_force.data(), static_cast<Index>(3 * n), Real(0));
     }
 }
 

@@ -10,13 +10,29 @@
 namespace capflow {
 namespace {
 
+// nvcc accepts device lambdas only in functions with public access, not in the
+// private TestBody of a gtest class: the kernels under test live in free functions.
+void add_pattern(int* data, Index n)
+{
+    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
+}
+
+double sum_of_indices(Index n)
+{
+    return reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); });
+}
+
+double harmonic_sum(Index n)
+{
+    return reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); });
+}
+
 TEST(Launch, ForEachVisitsEveryIndexOnce)
 {
     const Index n = 100003; // not a multiple of any block size
     std::vector<int> poison(n, -7);
     DeviceBuffer<int> out(poison);
-    int* data = out.data();
-    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
+    add_pattern(out.data(), n);
     const std::vector<int> host = out.to_host();
     for (Index i = 0; i < n; ++i)
         ASSERT_EQ(host[i], static_cast<int>(i % 1000)) << "index " << i;
@@ -26,7 +42,7 @@ TEST(Launch, ReduceSumsIntegersExactly)
 {
     // Integers below 2^53 add exactly in double, in any order: the sum must be exact.
     const Index n = 1 << 20;
-    const double sum = reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); });
+    const double sum = sum_of_indices(n);
     EXPECT_EQ(sum, 0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
 }
 
@@ -34,9 +50,8 @@ TEST(Launch, ReduceRepeatsBitwise)
 {
     // Non-associative sums must still repeat bitwise: the summation order is fixed.
     const Index n = 777777;
-    const auto term = [=] CAPFLOW_HD(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); };
-    const double first = reduce(n, 0.0, term);
-    const double second = reduce(n, 0.0, term);
+    const double first = harmonic_sum(n);
+    const double second = harmonic_sum(n);
     EXPECT_EQ(first, second);
     EXPECT_NEAR(first, 14.14143, 1e-4); // harmonic number H_n = ln n + 0.5772 + 1/(2n)
 }

@@ -52,7 +52,7 @@ TEST(Poiseuille, TubeBouzidiConvergesAtSecondOrder)
 {
     // Bouzidi's linear interpolation puts the wall on the circle: second order. Its
     // error scatters too (R = 24 above R = 16; pairs R, 2R give 2.2 and 1.9), so the
-    // same five-radius fit is used: measured 2.6. [1.8, 3.2] is second order with that
+    // same five-radius fit is used: measured 2.45. [1.8, 3.2] is second order with that
     // scatter; at R = 16 the error must also be 10x below bounce-back's (measured 26x).
     const double radius[] = {8, 12, 16, 24, 32};
     double error[5];

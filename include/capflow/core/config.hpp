@@ -14,8 +14,12 @@
 #define CAPFLOW_DEVICE_COMPILER 0
 #endif
 
+// Full unrolling of the 19-velocity loops. The host pass of nvcc hands pragmas to
+// g++, which rejects "unroll"; in a CUDA build the host copy is not the hot path.
 #if defined(__CUDA_ARCH__)
 #define CAPFLOW_UNROLL _Pragma("unroll")
+#elif defined(__CUDACC__)
+#define CAPFLOW_UNROLL
 #elif defined(__GNUC__) && !defined(__clang__)
 #define CAPFLOW_UNROLL _Pragma("GCC unroll 19")
 #else

@@ -121,4 +121,11 @@ T reduce(Index n, T identity, F f)
 
 #endif
 
+/// Sets n elements of a backend array to value.
+template <class T>
+void fill(T* data, Index n, T value)
+{
+    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] = value; });
+}
+
 } // namespace capflow

@@ -24,8 +24,8 @@ namespace capflow::lbm {
 struct LatticeShape {
     Index nx = 1, ny = 1, nz = 1;
     bool periodic_x = false;
-    Index n_slice() const { return nx * ny; }
-    Index n_cells() const { return nx * ny * nz; }
+    CAPFLOW_HD Index n_slice() const { return nx * ny; }
+    CAPFLOW_HD Index n_cells() const { return nx * ny * nz; }
 };
 
 enum class WallRuleKind : int { bounce_back = 0, bouzidi = 1 };
