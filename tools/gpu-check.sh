@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# One batch for the GPU machine: builds the CUDA and the CPU backend, runs the test
+# suite on the GPU, compares a CPU and a GPU run of the same scene, times the fused
+# kernel (benchmarks for docs/performance.md) and runs the accuracy-cost study
+# (docs/accuracy-cost.md). Prints a short table at the end; everything lands in $OUT.
+#
+# Usage (repository root): tools/gpu-check.sh [quick]
+# Headers the machine lacks (toml++) are looked for in .carry/include (tools/carry.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${OUT:-out/gpu-check}
+jobs=${JOBS:-16}
+mode=${1:-full}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+export PATH=/usr/local/cuda/bin:$PATH
+generator=()
+command -v ninja > /dev/null && generator=(-G Ninja)
+extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include")
+py=python3
+[[ -x /usr/bin/python3 ]] && py=/usr/bin/python3
+
+step() { echo; echo "=== $* ($(date +%T))"; }
+summary=()
+record() { summary+=("$(printf '%-44s %s' "$1" "$2")"); }
+
+step "device"
+nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --format=csv | tee "$out/device.txt"
+
+step "configure and build (CUDA sm_90, warnings as errors; CPU OpenMP)"
+cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+  -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" > "$out/configure-gpu.log"
+cmake -S . -B build/host "${generator[@]}" -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" \
+  > "$out/configure-host.log"
+cmake --build build/gpu -j "$jobs" > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
+cmake --build build/host -j "$jobs" > "$out/build-host.log" 2>&1 || { tail -40 "$out/build-host.log"; exit 1; }
+build/gpu/src/capflow info | tee "$out/info.txt"
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+record "commit" "$commit"
+
+step "test suite on the GPU"
+if (cd build/gpu && ctest -j 4 --output-on-failure > "$out/ctest-gpu.log" 2>&1); then
+  record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
+else
+  record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
+  grep -E "Failed|FAILED|\*\*\*" "$out/ctest-gpu.log" | head -20
+fi
+
+step "CPU and GPU runs of the Womersley scene (fp64)"
+build/host/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-cpu" > /dev/null
+build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
+  | tee "$out/womersley-gpu.log" | tail -2
+# 4480 steps of round-off: the CPU and GPU sums differ in order (reductions) and FMA
+# contraction, each ~1e-16 relative per step; 1e-10 bounds their growth.
+if $py tools/compare_runs.py "$out/womersley-cpu" "$out/womersley-gpu" --tol 1e-10 > "$out/compare.txt"; then
+  record "CPU vs GPU Womersley (fp64)" "$(tail -1 "$out/compare.txt")"
+else
+  record "CPU vs GPU Womersley (fp64)" "$(tail -1 "$out/compare.txt")"
+fi
+
+step "demo scene (README)"
+build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
+record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
+
+step "benchmarks"
+bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --json "$out/bench.jsonl")
+rm -f "$out/bench.jsonl"
+"${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+build/host/src/capflow bench --diameter 80 --length 320 --collision trt --wall bouzidi --kernel specialised \
+  --precision both --steps 10 --repeats 3 --warmup 2 --json "$out/bench-host.jsonl" | tee -a "$out/bench.txt"
+
+if [[ "$mode" != quick ]]; then
+  step "accuracy-cost study"
+  $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy" | tail -40
+  record "accuracy-cost study" "$out/accuracy/accuracy_cost.md"
+fi
+
+step "summary"
+printf '%s\n' "${summary[@]}"
+grep -E "^(specialised|generic)" "$out/bench.txt" || true
