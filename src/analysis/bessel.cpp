@@ -29,7 +29,13 @@ std::complex<double> bessel_series(std::complex<double> z, int order)
 
 } // namespace
 
-std::complex<double> bessel_j0(std::complex<double> z) { return bessel_series(z, 0); }
-std::complex<double> bessel_j1(std::complex<double> z) { return bessel_series(z, 1); }
+std::complex<double> bessel_j0(std::complex<double> z)
+{
+    return bessel_series(z, 0);
+}
+std::complex<double> bessel_j1(std::complex<double> z)
+{
+    return bessel_series(z, 1);
+}
 
 } // namespace capflow::analysis

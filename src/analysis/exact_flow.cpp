@@ -21,7 +21,8 @@ const cplx i_unit(0.0, 1.0);
 double cosh_ratio(double k, double x, double b)
 {
     const double ax = std::abs(x);
-    return std::exp(k * (ax - b)) * (1.0 + std::exp(-2.0 * k * ax)) / (1.0 + std::exp(-2.0 * k * b));
+    return std::exp(k * (ax - b)) * (1.0 + std::exp(-2.0 * k * ax)) /
+           (1.0 + std::exp(-2.0 * k * b));
 }
 
 /// Steady duct velocity over F/nu at (x, y); |y| < a, |x| < b.
@@ -31,8 +32,8 @@ double duct_steady(double a, double b, double x, double y)
     for (int n = 0; n < 400; ++n) {
         const double k = 2.0 * n + 1.0;
         const double kk = k * std::numbers::pi / (2.0 * a);
-        const double term = (n % 2 == 0 ? 1.0 : -1.0) * cosh_ratio(kk, x, b) * std::cos(kk * y) /
-                            (k * k * k);
+        const double term =
+            (n % 2 == 0 ? 1.0 : -1.0) * cosh_ratio(kk, x, b) * std::cos(kk * y) / (k * k * k);
         sum += term;
         if (std::abs(term) < 1e-17 * std::abs(sum) && n > 4)
             break;
@@ -49,7 +50,8 @@ double duct_steady_flow_rate(double a, double b)
         const double k = 2.0 * n + 1.0;
         sum += std::tanh(k * std::numbers::pi * b / (2.0 * a)) / std::pow(k, 5);
     }
-    return 4.0 * b * a * a * a / 3.0 * (1.0 - 192.0 * a / (std::pow(std::numbers::pi, 5) * b) * sum);
+    return 4.0 * b * a * a * a / 3.0 *
+           (1.0 - 192.0 * a / (std::pow(std::numbers::pi, 5) * b) * sum);
 }
 
 } // namespace
@@ -99,7 +101,8 @@ double ExactFlow::velocity(double x, double y, double t) const
         }
         return u;
     }
-    default: return F0 / nu * duct_steady(H, m_channel.half_width_x, x, y);
+    default:
+        return F0 / nu * duct_steady(H, m_channel.half_width_x, x, y);
     }
 }
 
@@ -107,11 +110,13 @@ double ExactFlow::steady_flow_rate() const
 {
     const double nu = m_viscosity, F0 = m_drive.force0, H = m_channel.half_width;
     switch (m_channel.shape) {
-    case Shape::tube: return std::numbers::pi * H * H * F0 * H * H / (8.0 * nu);
+    case Shape::tube:
+        return std::numbers::pi * H * H * F0 * H * H / (8.0 * nu);
     case Shape::plates:
         return m_channel.nx * (2.0 * H * F0 * H * H / (3.0 * nu) +
                                H * (m_channel.upper_wall_velocity + m_channel.lower_wall_velocity));
-    default: return F0 / nu * duct_steady_flow_rate(H, m_channel.half_width_x);
+    default:
+        return F0 / nu * duct_steady_flow_rate(H, m_channel.half_width_x);
     }
 }
 

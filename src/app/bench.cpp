@@ -28,8 +28,8 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
     scene.channel.length_over_a0 = static_cast<double>(o.length) / scene.channel.cells_per_a0;
     if (scene.channel.shape == geometry::Shape::plates)
         scene.channel.width_over_a0 = 2.0;
-    scene.channel.wall = o.wall == "bouzidi" ? lbm::WallRuleKind::bouzidi
-                                             : lbm::WallRuleKind::bounce_back;
+    scene.channel.wall =
+        o.wall == "bouzidi" ? lbm::WallRuleKind::bouzidi : lbm::WallRuleKind::bounce_back;
     // The paper's Re = 10 at Vmax = 0.05: a realistic tau, steady drive.
     scene.flow.reynolds = 10.0;
     scene.flow.max_velocity = 0.05;
@@ -44,10 +44,10 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
 struct BenchResult {
     std::string kernel;
     std::string precision;
-    double median_s = 0.0;   ///< per step
-    double mlups = 0.0;      ///< fluid cells
+    double median_s = 0.0; ///< per step
+    double mlups = 0.0;    ///< fluid cells
     double bytes_per_update = 0.0;
-    double bandwidth = 0.0;  ///< bytes/s
+    double bandwidth = 0.0; ///< bytes/s
     long fluid_cells = 0;
     long cells = 0;
 };
@@ -81,8 +81,8 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
         static_cast<double>(sim.n_links()) / static_cast<double>(result.fluid_cells);
     const double link_bytes = links_per_cell * 2.0 * sizeof(Real);
     result.bytes_per_update = 2.0 * 19.0 * sizeof(Real) + link_bytes;
-    result.bandwidth = result.bytes_per_update * static_cast<double>(result.fluid_cells) /
-                       result.median_s;
+    result.bandwidth =
+        result.bytes_per_update * static_cast<double>(result.fluid_cells) / result.median_s;
     return result;
 }
 
@@ -130,8 +130,8 @@ int bench(const BenchOptions& o, std::ostream& out)
                     "\"median_step_s\": {:.6e}, \"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
                     "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
                     device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
-                    r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups,
-                    r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
+                    r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups, r.bytes_per_update,
+                    1e-9 * r.bandwidth, ratio);
         }
     return exit_done;
 }

@@ -23,8 +23,7 @@ lbm::LatticeShape lattice_shape(const geometry::Channel& channel)
 
 lbm::SliceBoundary slice_boundary(const geometry::WallLinks& links)
 {
-    return {links.kind, links.link_mask, links.link_offset, links.fraction,
-            links.wall_velocity_z};
+    return {links.kind, links.link_mask, links.link_offset, links.fraction, links.wall_velocity_z};
 }
 
 analysis::Drive drive_of(const io::LatticeUnits& u)
@@ -38,8 +37,7 @@ constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
 template <class Real>
 FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kernel)
-    : m_scene(scene), m_units(io::derive_units(scene)),
-      m_channel(io::make_channel(scene, m_units)),
+    : m_scene(scene), m_units(io::derive_units(scene)), m_channel(io::make_channel(scene, m_units)),
       m_exact(analysis::ExactFlow::make(m_channel, m_units.viscosity, drive_of(m_units))),
       m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
       m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
@@ -60,8 +58,9 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
         m_stages.push_back("drive: pulsatile body force F0 (1 + A sin(2 pi f t))");
     else
         m_stages.push_back("drive: steady body force F0");
-    m_stages.push_back("fluid: " + lbm::stream_collide_name(n.collision, scene.channel.wall,
-                                                            with_force_field, generic_kernel) +
+    m_stages.push_back("fluid: " +
+                       lbm::stream_collide_name(n.collision, scene.channel.wall, with_force_field,
+                                                generic_kernel) +
                        " in " + io::to_string(n.precision));
     m_stages.push_back("walls: " + io::to_string(scene.channel.wall) + " on " +
                        std::to_string(m_n_links_slice) + " cut links per slice");
@@ -107,7 +106,8 @@ void FluidSimulation<Real>::advance()
     ++m_step;
     if (m_mass_correction && m_step % mass_correction_interval == 0) {
         const double mass = lbm::total_density_deviation(m_lattice);
-        lbm::shift_density(m_lattice, (m_target_mass - mass) / static_cast<double>(n_fluid_cells()));
+        lbm::shift_density(m_lattice,
+                           (m_target_mass - mass) / static_cast<double>(n_fluid_cells()));
     }
 }
 
@@ -131,13 +131,12 @@ FlowSample FluidSimulation<Real>::sample() const
     FlowSample s;
     s.step = m_step;
     s.t_star = t_star();
-    s.dpdz_star = m_units.body_force0 > 0.0 ? body_force_z(m_step) / m_units.body_force0
-                                            : not_a_number;
+    s.dpdz_star =
+        m_units.body_force0 > 0.0 ? body_force_z(m_step) / m_units.body_force0 : not_a_number;
 
     // Nodes nearest the axis: the two (or one) middle indices in x and y.
     const auto near_axis = [](int count, int index) {
-        return count % 2 == 0 ? (index == count / 2 - 1 || index == count / 2)
-                              : index == count / 2;
+        return count % 2 == 0 ? (index == count / 2 - 1 || index == count / 2) : index == count / 2;
     };
     double flow = 0.0, error2 = 0.0, exact2 = 0.0, centre = 0.0, centre_exact = 0.0;
     double umax = 0.0;
@@ -151,7 +150,8 @@ FlowSample FluidSimulation<Real>::sample() const
                 m_exact ? m_exact->velocity(m_channel.node_x(i), m_channel.node_y(j), t) : 0.0;
             const bool centre_node =
                 near_axis(nx, i) && near_axis(ny, j) && m_channel.shape != geometry::Shape::plates;
-            const bool plates_centre = m_channel.shape == geometry::Shape::plates && near_axis(ny, j);
+            const bool plates_centre =
+                m_channel.shape == geometry::Shape::plates && near_axis(ny, j);
             for (int k = 0; k < nz; ++k) {
                 const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
                 const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
@@ -205,8 +205,7 @@ FlowProfile FluidSimulation<Real>::profile() const
                 const double r = std::hypot(x, y);
                 bin = std::min(n_bins - 1, static_cast<int>(r));
                 position = r / H;
-            } else if (m_channel.shape == geometry::Shape::duct &&
-                       std::abs(x) > 0.5 + 1e-9) {
+            } else if (m_channel.shape == geometry::Shape::duct && std::abs(x) > 0.5 + 1e-9) {
                 continue; // the duct's profile is the mid-plane column(s)
             }
             const double ue = m_exact ? m_exact->velocity(x, y, t) : not_a_number;

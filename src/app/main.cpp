@@ -41,8 +41,14 @@ public:
     }
     MpiSession(const MpiSession&) = delete;
     MpiSession& operator=(const MpiSession&) = delete;
-    int size() const { return m_size; }
-    int local_rank() const { return m_local_rank; }
+    int size() const
+    {
+        return m_size;
+    }
+    int local_rank() const
+    {
+        return m_local_rank;
+    }
 
 private:
     int m_size = 1;
@@ -91,8 +97,7 @@ int main(int argc, char** argv)
                                  "decomposition across ranks is not implemented yet");
         capflow::select_device(mpi.local_rank());
         if (*run)
-            return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir,
-                                           std::cout);
+            return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir, std::cout);
         if (*check)
             return capflow::app::check_scene(capflow::io::read_scene(scene_path), std::cout);
         if (*bench)

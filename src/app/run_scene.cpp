@@ -103,10 +103,10 @@ PeriodComparison compare_last_period(const std::vector<FlowSample>& samples,
     c.l2_error_mean = sum / static_cast<double>(t.size());
     c.l2_error_max = worst;
     if (u.pulsatile() && t_end >= period && t.size() >= 8 && std::isfinite(qe.front())) {
-        const auto h = analysis::first_harmonic(t.data(), q.data(), static_cast<int>(t.size()),
-                                                u.omega);
-        const auto he = analysis::first_harmonic(t.data(), qe.data(), static_cast<int>(t.size()),
-                                                 u.omega);
+        const auto h =
+            analysis::first_harmonic(t.data(), q.data(), static_cast<int>(t.size()), u.omega);
+        const auto he =
+            analysis::first_harmonic(t.data(), qe.data(), static_cast<int>(t.size()), u.omega);
         double lag = (he.phase - h.phase) * 180.0 / std::numbers::pi;
         lag = std::remainder(lag, 360.0);
         c.phase_lag_deg = lag;
@@ -145,10 +145,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
         samples.push_back(s);
         timeseries << fmt::format("{},{},{},{},{},{},{},{}\n", s.step, csv_number(s.t_star),
                                   csv_number(s.dpdz_star), csv_number(s.flow_rate),
-                                  csv_number(s.flow_rate_exact),
-                                  csv_number(s.centreline_velocity),
-                                  csv_number(s.centreline_velocity_exact),
-                                  csv_number(s.l2_error));
+                                  csv_number(s.flow_rate_exact), csv_number(s.centreline_velocity),
+                                  csv_number(s.centreline_velocity_exact), csv_number(s.l2_error));
         return true;
     };
     const auto write_profile = [&] {
@@ -168,8 +166,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     double stepping_seconds = 0.0;
     bool blew_up = false;
     while (sim.step() < u.n_steps) {
-        const long chunk_end = std::min(
-            u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
+        const long chunk_end =
+            std::min(u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
         const auto chunk_start = clock::now();
         while (sim.step() < chunk_end)
             sim.advance();
@@ -208,8 +206,7 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     summary << "  \"scene\": " << json_string(scene.name) << ",\n";
     summary << "  \"status\": " << json_string(blew_up ? "blow-up" : "done") << ",\n";
     summary << "  \"device\": " << json_string(device.backend + ": " + device.name) << ",\n";
-    summary << "  \"precision\": " << json_string(io::to_string(scene.numerics.precision))
-            << ",\n";
+    summary << "  \"precision\": " << json_string(io::to_string(scene.numerics.precision)) << ",\n";
     summary << "  \"lattice\": [" << sim.channel().nx << ", " << sim.channel().ny << ", "
             << sim.channel().nz << "],\n";
     summary << "  \"fluid_cells\": " << sim.n_fluid_cells() << ",\n";
@@ -237,7 +234,7 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     summary << "  \"scene_text\": " << json_string(scene.text) << "\n";
     summary << "}\n";
 
-    fmt::print(log, "{} after {} steps, t* = {:.6g}: wall {:.2f} s, {:.1f} MLUPS", 
+    fmt::print(log, "{} after {} steps, t* = {:.6g}: wall {:.2f} s, {:.1f} MLUPS",
                blew_up ? "stopped" : "done", sim.step(), sim.t_star(), wall, mlups);
     if (std::isfinite(cmp.l2_error_mean))
         fmt::print(log, ", L2 error {:.3e}", cmp.l2_error_mean);

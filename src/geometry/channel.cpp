@@ -23,18 +23,24 @@ Shape parse_shape(const std::string& name)
 std::string to_string(Shape shape)
 {
     switch (shape) {
-    case Shape::tube: return "tube";
-    case Shape::plates: return "plates";
-    default: return "duct";
+    case Shape::tube:
+        return "tube";
+    case Shape::plates:
+        return "plates";
+    default:
+        return "duct";
     }
 }
 
 bool Channel::is_inside(double x, double y) const
 {
     switch (shape) {
-    case Shape::tube: return x * x + y * y < half_width * half_width;
-    case Shape::plates: return std::abs(y) < half_width;
-    default: return std::abs(x) < half_width_x && std::abs(y) < half_width;
+    case Shape::tube:
+        return x * x + y * y < half_width * half_width;
+    case Shape::plates:
+        return std::abs(y) < half_width;
+    default:
+        return std::abs(x) < half_width_x && std::abs(y) < half_width;
     }
 }
 
@@ -87,9 +93,12 @@ double Channel::wall_velocity(int ey) const
 double Channel::area() const
 {
     switch (shape) {
-    case Shape::tube: return std::numbers::pi * half_width * half_width;
-    case Shape::plates: return 2.0 * half_width * nx;
-    default: return 4.0 * half_width * half_width_x;
+    case Shape::tube:
+        return std::numbers::pi * half_width * half_width;
+    case Shape::plates:
+        return 2.0 * half_width * nx;
+    default:
+        return 4.0 * half_width * half_width_x;
     }
 }
 
@@ -121,8 +130,10 @@ Channel make_channel(Shape shape, double half_width, double width_x, int nz)
 double centre_velocity_coefficient(const Channel& channel)
 {
     switch (channel.shape) {
-    case Shape::tube: return 0.25;
-    case Shape::plates: return 0.5;
+    case Shape::tube:
+        return 0.25;
+    case Shape::plates:
+        return 0.5;
     default: {
         // Rectangular duct |x| < b, |y| < a (a = half_width): u(0,0) F^-1 nu a^-2 =
         // 1/2 - (16/pi^3) sum_n (-1)^n / ((2n+1)^3 cosh((2n+1) pi b / (2a)))

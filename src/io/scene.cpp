@@ -2,12 +2,12 @@
 
 #include "capflow/core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <algorithm>
 #include <set>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
@@ -39,7 +39,8 @@ public:
         const toml::node* node = find(name);
         if (node == nullptr)
             return std::nullopt;
-        if (const auto v = node->value<double>(); v && (node->is_floating_point() || node->is_integer()))
+        if (const auto v = node->value<double>();
+            v && (node->is_floating_point() || node->is_integer()))
             return *v;
         throw InputError(key(name), "must be a number");
     }
@@ -161,13 +162,14 @@ FlowScene read_flow(SectionReader& r, const ChannelScene& channel)
 {
     FlowScene f;
     f.drive = r.choice("drive", "pressure", {"pressure", "shear"}) == "shear" ? DriveKind::shear
-                                                                               : DriveKind::pressure;
+                                                                              : DriveKind::pressure;
     if (f.drive == DriveKind::shear && channel.shape != geometry::Shape::plates)
         throw InputError(r.key("drive"), "'shear' needs channel.shape = \"plates\"");
     f.reynolds = r.number("Re", f.reynolds, 0.0, 5000.0, true);
     f.pulsation_frequency = r.number("pulsation_frequency", 0.0, 0.0, 100.0);
     f.pulsation_amplitude = r.number("pulsation_amplitude", 0.0, -10.0, 10.0);
-    if (f.drive == DriveKind::shear && (f.pulsation_frequency != 0.0 || f.pulsation_amplitude != 0.0))
+    if (f.drive == DriveKind::shear &&
+        (f.pulsation_frequency != 0.0 || f.pulsation_amplitude != 0.0))
         throw InputError(r.key("pulsation_amplitude"),
                          "a shear drive is steady: pulsation_frequency and pulsation_amplitude "
                          "must be 0");
@@ -210,8 +212,7 @@ RunScene read_run(SectionReader& r)
     RunScene run;
     run.t_star_end = r.number("t_star_end", run.t_star_end, 0.0, 1e7, true);
     run.sample_every = r.number("sample_every", run.t_star_end / 100.0, 0.0, run.t_star_end, true);
-    run.profile_every =
-        r.number("profile_every", run.t_star_end / 10.0, 0.0, run.t_star_end, true);
+    run.profile_every = r.number("profile_every", run.t_star_end / 10.0, 0.0, run.t_star_end, true);
     run.progress_every = r.number("progress_every", run.progress_every, 0.0, 1e6, true);
     return run;
 }
@@ -268,9 +269,12 @@ Scene read_scene(const std::string& path)
 std::string to_string(lbm::CollisionKind kind)
 {
     switch (kind) {
-    case lbm::CollisionKind::bgk: return "bgk";
-    case lbm::CollisionKind::trt: return "trt";
-    default: return "mrt";
+    case lbm::CollisionKind::bgk:
+        return "bgk";
+    case lbm::CollisionKind::trt:
+        return "trt";
+    default:
+        return "mrt";
     }
 }
 

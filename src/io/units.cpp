@@ -48,9 +48,9 @@ LatticeUnits derive_units(const Scene& scene)
             u.viscosity = u.max_velocity * diameter / f.reynolds;
         }
         u.shear_rate = u.max_velocity / (4.0 * u.half_width);
-        u.body_force0 = u.max_velocity * u.viscosity /
-                        (geometry::centre_velocity_coefficient(channel) * u.half_width *
-                         u.half_width);
+        u.body_force0 =
+            u.max_velocity * u.viscosity /
+            (geometry::centre_velocity_coefficient(channel) * u.half_width * u.half_width);
         u.amplitude = f.pulsation_amplitude;
         u.omega = 2.0 * std::numbers::pi * f.pulsation_frequency * u.shear_rate;
         u.peak_velocity = (1.0 + std::abs(u.amplitude)) * u.max_velocity;
@@ -77,16 +77,16 @@ LatticeUnits derive_units(const Scene& scene)
                                   " cells across); allowed range [" + str(tau_min) + ", " +
                                   str(tau_max) + "]: change max_velocity, tau or the resolution");
     if (u.peak_velocity > peak_velocity_max)
-        throw InputError(how, "gives a peak lattice velocity (1 + |A|) Vmax = " +
-                                  str(u.peak_velocity) + " (Mach " + str(u.mach) +
-                                  "); allowed at most " + str(peak_velocity_max) +
-                                  " (Mach 0.35): lower max_velocity or tau");
+        throw InputError(how,
+                         "gives a peak lattice velocity (1 + |A|) Vmax = " + str(u.peak_velocity) +
+                             " (Mach " + str(u.mach) + "); allowed at most " +
+                             str(peak_velocity_max) + " (Mach 0.35): lower max_velocity or tau");
     if (u.pulsatile()) {
         const double steps_per_period = 2.0 * std::numbers::pi / u.omega;
         if (steps_per_period < steps_per_period_min)
             throw InputError("flow.pulsation_frequency",
-                             "gives " + str(steps_per_period) +
-                                 " steps per period; at least " + str(steps_per_period_min) +
+                             "gives " + str(steps_per_period) + " steps per period; at least " +
+                                 str(steps_per_period_min) +
                                  " are needed: lower f* or max_velocity, or raise the "
                                  "resolution");
     }

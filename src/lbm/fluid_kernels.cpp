@@ -14,9 +14,12 @@ StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKin
     if (generic)
         return detail::select_generic<Real>();
     switch (collision) {
-    case CollisionKind::bgk: return detail::select_bgk<Real>(wall, with_force_field);
-    case CollisionKind::trt: return detail::select_trt<Real>(wall, with_force_field);
-    default: return detail::select_mrt<Real>(wall, with_force_field);
+    case CollisionKind::bgk:
+        return detail::select_bgk<Real>(wall, with_force_field);
+    case CollisionKind::trt:
+        return detail::select_trt<Real>(wall, with_force_field);
+    default:
+        return detail::select_mrt<Real>(wall, with_force_field);
     }
 }
 
@@ -120,7 +123,7 @@ void shift_density(Lattice<Real>& lattice, double delta)
     template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
                                         Real*);                                                    \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
-                                               const Real*);                     \
+                                               const Real*);                                       \
     template double total_density_deviation<Real>(const Lattice<Real>&);                           \
     template void shift_density<Real>(Lattice<Real>&, double);
 CAPFLOW_INSTANTIATE(float)

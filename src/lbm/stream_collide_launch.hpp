@@ -13,9 +13,13 @@ template <class Real, class Collision, class WallRule, ForceField field>
 void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in)
 {
     StreamCollideCell<Real, Collision, WallRule, field> cell{
-        lattice.populations(), lattice.next_populations(),
-        lattice.view(in.wall_rule), in.rates,
-        in.body_force[0], in.body_force[1], in.body_force[2],
+        lattice.populations(),
+        lattice.next_populations(),
+        lattice.view(in.wall_rule),
+        in.rates,
+        in.body_force[0],
+        in.body_force[1],
+        in.body_force[2],
         field == ForceField::per_cell ? lattice.force_field() : nullptr};
     for_each(lattice.n_cells(), cell);
 }

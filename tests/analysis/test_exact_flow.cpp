@@ -14,7 +14,10 @@ namespace {
 
 using cplx = std::complex<double>;
 
-cplx womersley_argument(double alpha) { return alpha * std::exp(cplx(0.0, 0.75 * std::numbers::pi)); }
+cplx womersley_argument(double alpha)
+{
+    return alpha * std::exp(cplx(0.0, 0.75 * std::numbers::pi));
+}
 
 void expect_relative(cplx value, cplx reference, double tolerance)
 {
@@ -28,18 +31,18 @@ TEST(Bessel, MatchesReferenceValuesOfTheWomersleyArgument)
     // The series keeps 1e-12 relative to alpha = 20 (bessel.hpp).
     expect_relative(bessel_j0(womersley_argument(1.0)), {0.984381781213087, 0.24956604003665972},
                     1e-14);
-    expect_relative(bessel_j1(womersley_argument(1.0)),
-                    {-0.3958682610197113, 0.3075566313755365}, 1e-14);
+    expect_relative(bessel_j1(womersley_argument(1.0)), {-0.3958682610197113, 0.3075566313755365},
+                    1e-14);
     expect_relative(bessel_j0(womersley_argument(5.0)), {-6.230082478666357, 0.1160343815502014},
                     1e-13);
-    expect_relative(bessel_j0(womersley_argument(10.0)),
-                    {138.84046594163271, 56.37045855390656}, 1e-12);
+    expect_relative(bessel_j0(womersley_argument(10.0)), {138.84046594163271, 56.37045855390656},
+                    1e-12);
     expect_relative(bessel_j1(womersley_argument(10.0)), {-59.47761042626325, 131.878639175687},
                     1e-12);
-    expect_relative(bessel_j0(womersley_argument(20.0)),
-                    {47489.37026506194, 114775.19736006623}, 1e-12);
-    expect_relative(bessel_j1(womersley_argument(20.0)),
-                    {-113602.5189866505, 44584.374704003996}, 1e-12);
+    expect_relative(bessel_j0(womersley_argument(20.0)), {47489.37026506194, 114775.19736006623},
+                    1e-12);
+    expect_relative(bessel_j1(womersley_argument(20.0)), {-113602.5189866505, 44584.374704003996},
+                    1e-12);
 }
 
 geometry::Channel tube(double radius)

@@ -65,8 +65,7 @@ TEST(Channel, CentreVelocityCoefficients)
     EXPECT_DOUBLE_EQ(centre_velocity_coefficient(make_channel(Shape::plates, 8, 4, 1)), 0.5);
     // Square duct: u_max = 0.2947 F a^2 / nu (White, Viscous Fluid Flow, table 3-2:
     // 4 u_max/(... ) gives 0.29468); five digits of the published value.
-    EXPECT_NEAR(centre_velocity_coefficient(make_channel(Shape::duct, 8, 16, 1)), 0.29468,
-                2e-5);
+    EXPECT_NEAR(centre_velocity_coefficient(make_channel(Shape::duct, 8, 16, 1)), 0.29468, 2e-5);
 }
 
 } // namespace

@@ -88,8 +88,7 @@ TEST(Scene, RefusesWrongTypesAndRanges)
               std::string::npos);
     EXPECT_NE(error_of("[flow]\nmax_velocity = 0.3\n").find("flow.max_velocity"),
               std::string::npos);
-    EXPECT_NE(error_of("[channel]\nshape = \"plates\"\n").find("width_over_a0"),
-              std::string::npos);
+    EXPECT_NE(error_of("[channel]\nshape = \"plates\"\n").find("width_over_a0"), std::string::npos);
     EXPECT_NE(error_of("[flow]\ndrive = \"shear\"\n").find("plates"), std::string::npos);
     EXPECT_NE(error_of("[channel]\nlength_over_a0 = -1.0\n").find("(0, "), std::string::npos);
 }

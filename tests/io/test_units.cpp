@@ -49,8 +49,8 @@ TEST(Units, RefusesMachAndTauOutsideTheLimits)
 TEST(Units, RefusesUnderResolvedPulsation)
 {
     // f* = 90 at 3200 steps per t*: 35.6 steps per period.
-    const Scene s = parse_scene("[flow]\npulsation_frequency = 90.0\npulsation_amplitude = 1.0\n",
-                                "p.toml");
+    const Scene s =
+        parse_scene("[flow]\npulsation_frequency = 90.0\npulsation_amplitude = 1.0\n", "p.toml");
     try {
         derive_units(s);
         FAIL() << "time resolution not enforced";

@@ -57,9 +57,18 @@ void check_conservation(CollisionKind kind)
     }
 }
 
-TEST(Collision, BgkConservesMassAndAddsTheForce) { check_conservation<BgkCollision>(CollisionKind::bgk); }
-TEST(Collision, TrtConservesMassAndAddsTheForce) { check_conservation<TrtCollision>(CollisionKind::trt); }
-TEST(Collision, MrtConservesMassAndAddsTheForce) { check_conservation<MrtCollision>(CollisionKind::mrt); }
+TEST(Collision, BgkConservesMassAndAddsTheForce)
+{
+    check_conservation<BgkCollision>(CollisionKind::bgk);
+}
+TEST(Collision, TrtConservesMassAndAddsTheForce)
+{
+    check_conservation<TrtCollision>(CollisionKind::trt);
+}
+TEST(Collision, MrtConservesMassAndAddsTheForce)
+{
+    check_conservation<MrtCollision>(CollisionKind::mrt);
+}
 
 template <class Collision>
 double stress_relaxation_factor(CollisionKind kind, double tau)

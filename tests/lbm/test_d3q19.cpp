@@ -8,8 +8,14 @@
 namespace capflow::lbm {
 namespace {
 
-int c(int q, int a) { return a == 0 ? cx(q) : (a == 1 ? cy(q) : cz(q)); }
-double delta(int a, int b) { return a == b ? 1.0 : 0.0; }
+int c(int q, int a)
+{
+    return a == 0 ? cx(q) : (a == 1 ? cy(q) : cz(q));
+}
+double delta(int a, int b)
+{
+    return a == b ? 1.0 : 0.0;
+}
 
 // Sums of weights and small integers: exact to a few ulps.
 constexpr double tight = 1e-15;

@@ -11,16 +11,16 @@ namespace capflow::validation {
 /// Steps until the flow rate changes by less than tolerance (relative) over `window`
 /// steps, or max_steps; returns the last sample.
 template <class Real>
-app::FlowSample run_to_steady(app::FluidSimulation<Real>& sim, double tolerance,
-                              long window = 500, long max_steps = 400000)
+app::FlowSample run_to_steady(app::FluidSimulation<Real>& sim, double tolerance, long window = 500,
+                              long max_steps = 400000)
 {
     app::FlowSample last = sim.sample();
     while (sim.step() < max_steps) {
         for (long s = 0; s < window; ++s)
             sim.advance();
         const app::FlowSample next = sim.sample();
-        const bool steady = std::abs(next.flow_rate - last.flow_rate) <
-                            tolerance * std::abs(next.flow_rate);
+        const bool steady =
+            std::abs(next.flow_rate - last.flow_rate) < tolerance * std::abs(next.flow_rate);
         last = next;
         if (steady)
             break;

@@ -12,8 +12,9 @@ double couette_error(const std::string& wall, const std::string& collision)
     const std::string scene =
         "[channel]\nshape = \"plates\"\nradius_over_a0 = 1.0\nwidth_over_a0 = 0.25\n"
         "length_over_a0 = 0.125\ncells_per_a0 = 8\nwall = \"" +
-        wall + "\"\n[flow]\ndrive = \"shear\"\nRe = 0.5\nmax_velocity = 0.02\ninitial = "
-               "\"rest\"\n[numerics]\ncollision = \"" +
+        wall +
+        "\"\n[flow]\ndrive = \"shear\"\nRe = 0.5\nmax_velocity = 0.02\ninitial = "
+        "\"rest\"\n[numerics]\ncollision = \"" +
         collision + "\"\n";
     app::FluidSimulation<double> sim(io::parse_scene(scene, "couette"));
     // The flow rate of Couette flow is zero: watch the centreline-free measure instead,

@@ -72,8 +72,8 @@ std::string plates_scene(const std::string& collision, double tau)
     return "[channel]\nshape = \"plates\"\nradius_over_a0 = 1.0\nwidth_over_a0 = 0.25\n"
            "length_over_a0 = 0.125\ncells_per_a0 = 8\nwall = \"bounce-back\"\n[flow]\nRe = "
            "1.0\ntau = " +
-           std::to_string(tau) + "\ninitial = \"rest\"\n[numerics]\ncollision = \"" +
-           collision + "\"\n";
+           std::to_string(tau) + "\ninitial = \"rest\"\n[numerics]\ncollision = \"" + collision +
+           "\"\n";
 }
 
 TEST(Poiseuille, PlatesAreExactForTrtMagicBounceBack)

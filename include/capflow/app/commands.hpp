@@ -24,13 +24,13 @@ int print_info(std::ostream& out);
 
 struct BenchOptions {
     std::string shape = "tube";
-    int diameter = 80;          ///< cells across (tube, duct) or between the plates
-    int length = 320;           ///< cells along z
+    int diameter = 80; ///< cells across (tube, duct) or between the plates
+    int length = 320;  ///< cells along z
     std::string precision = "both";
     std::string collision = "trt";
     std::string wall = "bouzidi";
     std::string kernel = "specialised"; ///< specialised | generic | both
-    int steps = 100;            ///< steps per timed repeat
+    int steps = 100;                    ///< steps per timed repeat
     int repeats = 7;
     int warmup = 20;
     double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy

@@ -26,9 +26,9 @@ struct FlowSample {
     double flow_rate_exact = 0.0;     ///< idem, exact; NaN without an exact solution
     double centreline_velocity = 0.0; ///< over Vmax, mean of the nodes nearest the axis
     double centreline_velocity_exact = 0.0;
-    double l2_error = 0.0; ///< |u - u_exact| / |u_exact| over fluid nodes; NaN without one
-    double error_norm = 0.0; ///< |u - u_exact| (discrete L2 over fluid nodes)
-    double exact_norm = 0.0; ///< |u_exact|
+    double l2_error = 0.0;     ///< |u - u_exact| / |u_exact| over fluid nodes; NaN without one
+    double error_norm = 0.0;   ///< |u - u_exact| (discrete L2 over fluid nodes)
+    double exact_norm = 0.0;   ///< |u_exact|
     double max_velocity = 0.0; ///< largest |u| on the lattice (blow-up watch)
 };
 

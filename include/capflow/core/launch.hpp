@@ -13,7 +13,9 @@
 #include <vector>
 
 #if defined(CAPFLOW_USE_CUDA) && !defined(__CUDACC__)
-#error "capflow/core/launch.hpp: with the CUDA backend, a source that launches kernels must be compiled by nvcc (list it in the target's device sources)"
+// With the CUDA backend, a source that launches kernels must be compiled by nvcc:
+// list it in its target's device sources (capflow_device_sources).
+#error "capflow/core/launch.hpp needs nvcc in a CUDA build"
 #endif
 
 #if !defined(CAPFLOW_USE_CUDA)
@@ -77,8 +79,8 @@ T reduce(Index n, T identity, F f)
     if (n_blocks > detail::max_reduce_blocks)
         n_blocks = detail::max_reduce_blocks;
     DeviceBuffer<T> partial(static_cast<std::size_t>(n_blocks));
-    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(
-        n, identity, f, partial.data());
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(n, identity, f,
+                                                                                   partial.data());
     CAPFLOW_CHECK_LAUNCH();
     const std::vector<T> host = partial.to_host();
     T sum = identity;

@@ -19,7 +19,7 @@ std::string to_string(Shape shape);
 /// Cross-section of the channel and its box; the same for every z.
 struct Channel {
     Shape shape = Shape::tube;
-    double half_width = 8.0; ///< R (tube), H (plates: gap/2; duct: half-width along y)
+    double half_width = 8.0;   ///< R (tube), H (plates: gap/2; duct: half-width along y)
     double half_width_x = 8.0; ///< duct: half-width along x; unused for tube and plates
     int nx = 16, ny = 16, nz = 1;
     /// Wall velocity along z of the wall at Y = +H and at Y = -H (plates only).

@@ -17,13 +17,13 @@ namespace capflow::geometry {
 enum class NodeKind : std::uint8_t { solid = 0, bulk = 1, boundary = 2 };
 
 struct WallLinks {
-    std::vector<std::uint8_t> kind;         ///< NodeKind per slice node
-    std::vector<std::uint32_t> link_mask;   ///< bit q set: population q comes from the wall
-    std::vector<std::int32_t> link_offset;  ///< first link of the node in the arrays below
-    std::vector<double> fraction;           ///< wall fraction s in (0, 1] per link
-    std::vector<double> wall_velocity_z;    ///< wall velocity (z) per link
-    long n_fluid = 0;                       ///< fluid nodes in the slice
-    long n_boundary = 0;                    ///< fluid nodes with at least one cut link
+    std::vector<std::uint8_t> kind;        ///< NodeKind per slice node
+    std::vector<std::uint32_t> link_mask;  ///< bit q set: population q comes from the wall
+    std::vector<std::int32_t> link_offset; ///< first link of the node in the arrays below
+    std::vector<double> fraction;          ///< wall fraction s in (0, 1] per link
+    std::vector<double> wall_velocity_z;   ///< wall velocity (z) per link
+    long n_fluid = 0;                      ///< fluid nodes in the slice
+    long n_boundary = 0;                   ///< fluid nodes with at least one cut link
     long n_links = 0;
 };
 

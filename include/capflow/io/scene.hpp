@@ -21,20 +21,20 @@ enum class InitialFlow { developed, rest };
 
 struct ChannelScene {
     geometry::Shape shape = geometry::Shape::tube;
-    double radius_over_a0 = 2.5;          ///< R/a0 (plates, duct: half-width H/a0)
-    double length_over_a0 = 20.0;         ///< periodic length L/a0
-    std::optional<double> width_over_a0;  ///< plates: periodic x extent; duct: full x width
-    int cells_per_a0 = 16;                ///< lattice cells per capsule radius a0
+    double radius_over_a0 = 2.5;         ///< R/a0 (plates, duct: half-width H/a0)
+    double length_over_a0 = 20.0;        ///< periodic length L/a0
+    std::optional<double> width_over_a0; ///< plates: periodic x extent; duct: full x width
+    int cells_per_a0 = 16;               ///< lattice cells per capsule radius a0
     lbm::WallRuleKind wall = lbm::WallRuleKind::bouzidi;
 };
 
 struct FlowScene {
     DriveKind drive = DriveKind::pressure;
-    double reynolds = 10.0;              ///< pressure: rho D Vmax/mu0; shear: rho gdot a0^2/mu0
-    double pulsation_frequency = 0.0;    ///< f* = f / gamma_m
-    double pulsation_amplitude = 0.0;    ///< A = dp_a/dp_0
-    std::optional<double> max_velocity;  ///< Vmax (pressure) or U (shear), lattice units
-    std::optional<double> tau;           ///< relaxation time instead of max_velocity
+    double reynolds = 10.0;             ///< pressure: rho D Vmax/mu0; shear: rho gdot a0^2/mu0
+    double pulsation_frequency = 0.0;   ///< f* = f / gamma_m
+    double pulsation_amplitude = 0.0;   ///< A = dp_a/dp_0
+    std::optional<double> max_velocity; ///< Vmax (pressure) or U (shear), lattice units
+    std::optional<double> tau;          ///< relaxation time instead of max_velocity
     InitialFlow initial = InitialFlow::developed;
 };
 
@@ -46,8 +46,8 @@ struct NumericsScene {
 
 struct RunScene {
     double t_star_end = 10.0;
-    double sample_every = 0.1;   ///< in t*
-    double profile_every = 1.0;  ///< in t*
+    double sample_every = 0.1;    ///< in t*
+    double profile_every = 1.0;   ///< in t*
     double progress_every = 10.0; ///< wall-clock seconds between progress lines
 };
 

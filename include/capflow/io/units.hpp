@@ -22,22 +22,22 @@ inline constexpr double peak_velocity_max = 0.2;
 inline constexpr double steps_per_period_min = 50.0;
 
 struct LatticeUnits {
-    double a0 = 0.0;             ///< capsule radius in cells
-    double half_width = 0.0;     ///< R or H in cells
-    double viscosity = 0.0;      ///< nu
-    double tau = 0.0;            ///< 3 nu + 1/2
-    double max_velocity = 0.0;   ///< Vmax (pressure) or U (shear)
-    double shear_rate = 0.0;     ///< gamma_m (pressure) or gamma (shear), per step
+    double a0 = 0.0;           ///< capsule radius in cells
+    double half_width = 0.0;   ///< R or H in cells
+    double viscosity = 0.0;    ///< nu
+    double tau = 0.0;          ///< 3 nu + 1/2
+    double max_velocity = 0.0; ///< Vmax (pressure) or U (shear)
+    double shear_rate = 0.0;   ///< gamma_m (pressure) or gamma (shear), per step
     double steps_per_t_star = 0.0;
-    double body_force0 = 0.0;    ///< F0, zero for shear
-    double amplitude = 0.0;      ///< A
-    double omega = 0.0;          ///< pulsation angular frequency, rad per step
-    double womersley = 0.0;      ///< alpha = H sqrt(omega/nu)
-    double peak_velocity = 0.0;  ///< bound on the lattice velocity used for the Mach check
-    double mach = 0.0;           ///< peak_velocity / c_s
-    long n_steps = 0;            ///< steps to reach t_star_end
-    long sample_interval = 1;    ///< steps between samples
-    long profile_interval = 1;   ///< steps between profiles
+    double body_force0 = 0.0;   ///< F0, zero for shear
+    double amplitude = 0.0;     ///< A
+    double omega = 0.0;         ///< pulsation angular frequency, rad per step
+    double womersley = 0.0;     ///< alpha = H sqrt(omega/nu)
+    double peak_velocity = 0.0; ///< bound on the lattice velocity used for the Mach check
+    double mach = 0.0;          ///< peak_velocity / c_s
+    long n_steps = 0;           ///< steps to reach t_star_end
+    long sample_interval = 1;   ///< steps between samples
+    long profile_interval = 1;  ///< steps between profiles
     bool pulsatile() const { return amplitude != 0.0 && omega > 0.0; }
 };
 

@@ -33,6 +33,9 @@ CAPFLOW_HD constexpr double weight(int q)
 {
     return q == 0 ? 1.0 / 3.0 : (q <= 6 ? 1.0 / 18.0 : 1.0 / 36.0);
 }
-CAPFLOW_HD constexpr int opposite(int q) { return q == 0 ? 0 : (q % 2 == 1 ? q + 1 : q - 1); }
+CAPFLOW_HD constexpr int opposite(int q)
+{
+    return q == 0 ? 0 : (q % 2 == 1 ? q + 1 : q - 1);
+}
 
 } // namespace capflow::lbm

@@ -93,8 +93,7 @@ struct MrtCollision {
                 m_source += Real(mrt_moment(k, q)) * source[q];
             }
             const Real s = r.mrt[k];
-            change[k] = (-s * m_neq + (Real(1) - Real(0.5) * s) * m_source) /
-                        Real(mrt_norm2(k));
+            change[k] = (-s * m_neq + (Real(1) - Real(0.5) * s) * m_source) / Real(mrt_norm2(k));
         }
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q) {
@@ -116,9 +115,12 @@ struct RuntimeCollision {
                                           Real fx, Real fy, Real fz)
     {
         switch (r.kind) {
-        case CollisionKind::bgk: return BgkCollision::apply(g, r, fx, fy, fz);
-        case CollisionKind::trt: return TrtCollision::apply(g, r, fx, fy, fz);
-        default: return MrtCollision::apply(g, r, fx, fy, fz);
+        case CollisionKind::bgk:
+            return BgkCollision::apply(g, r, fx, fy, fz);
+        case CollisionKind::trt:
+            return TrtCollision::apply(g, r, fx, fy, fz);
+        default:
+            return MrtCollision::apply(g, r, fx, fy, fz);
         }
     }
 };
@@ -136,9 +138,8 @@ CollisionRates<Real> make_collision_rates(CollisionKind kind, double tau, double
     r.omega = static_cast<Real>(omega);
     r.omega_minus = static_cast<Real>(1.0 / tau_minus);
     const double s_odd = 1.0 / tau_minus;
-    const double s[n_moments] = {1.0,   1.19,  1.4,   1.0,   s_odd, 1.0,   s_odd,
-                                 1.0,   s_odd, omega, 1.4,   omega, 1.4,   omega,
-                                 omega, omega, s_odd, s_odd, s_odd};
+    const double s[n_moments] = {1.0, 1.19,  1.4, 1.0,   s_odd, 1.0,   s_odd, 1.0,   s_odd, omega,
+                                 1.4, omega, 1.4, omega, omega, omega, s_odd, s_odd, s_odd};
     for (int k = 0; k < n_moments; ++k)
         r.mrt[k] = static_cast<Real>(s[k]);
     return r;

@@ -24,8 +24,7 @@ struct Moments {
 
 /// Density and velocity of shifted populations g with force density (fx, fy, fz).
 template <class Real>
-CAPFLOW_HD inline Moments<Real> moments_of(const Real (&g)[n_velocities], Real fx, Real fy,
-                                           Real fz)
+CAPFLOW_HD inline Moments<Real> moments_of(const Real (&g)[n_velocities], Real fx, Real fy, Real fz)
 {
     Real drho = 0, jx = 0, jy = 0, jz = 0;
     CAPFLOW_UNROLL
@@ -48,8 +47,7 @@ CAPFLOW_HD inline Real equilibrium_shifted(int q, const Moments<Real>& m)
     const Real u2 = m.ux * m.ux + m.uy * m.uy + m.uz * m.uz;
     const Real rho = Real(1) + m.density_deviation;
     const Real w = Real(weight(q));
-    return w * (m.density_deviation +
-                rho * (Real(3) * cu + Real(4.5) * cu * cu - Real(1.5) * u2));
+    return w * (m.density_deviation + rho * (Real(3) * cu + Real(4.5) * cu * cu - Real(1.5) * u2));
 }
 
 /// Guo forcing term S_q (without the (1 - omega/2) prefactor).

@@ -18,25 +18,44 @@ CAPFLOW_HD constexpr int mrt_moment(int k, int q)
     const int x = cx(q), y = cy(q), z = cz(q);
     const int c2 = x * x + y * y + z * z;
     switch (k) {
-    case 0: return 1;
-    case 1: return 19 * c2 - 30;
-    case 2: return (21 * c2 * c2 - 53 * c2 + 24) / 2;
-    case 3: return x;
-    case 4: return (5 * c2 - 9) * x;
-    case 5: return y;
-    case 6: return (5 * c2 - 9) * y;
-    case 7: return z;
-    case 8: return (5 * c2 - 9) * z;
-    case 9: return 3 * x * x - c2;
-    case 10: return (3 * c2 - 5) * (3 * x * x - c2);
-    case 11: return y * y - z * z;
-    case 12: return (3 * c2 - 5) * (y * y - z * z);
-    case 13: return x * y;
-    case 14: return y * z;
-    case 15: return x * z;
-    case 16: return (y * y - z * z) * x;
-    case 17: return (z * z - x * x) * y;
-    default: return (x * x - y * y) * z;
+    case 0:
+        return 1;
+    case 1:
+        return 19 * c2 - 30;
+    case 2:
+        return (21 * c2 * c2 - 53 * c2 + 24) / 2;
+    case 3:
+        return x;
+    case 4:
+        return (5 * c2 - 9) * x;
+    case 5:
+        return y;
+    case 6:
+        return (5 * c2 - 9) * y;
+    case 7:
+        return z;
+    case 8:
+        return (5 * c2 - 9) * z;
+    case 9:
+        return 3 * x * x - c2;
+    case 10:
+        return (3 * c2 - 5) * (3 * x * x - c2);
+    case 11:
+        return y * y - z * z;
+    case 12:
+        return (3 * c2 - 5) * (y * y - z * z);
+    case 13:
+        return x * y;
+    case 14:
+        return y * z;
+    case 15:
+        return x * z;
+    case 16:
+        return (y * y - z * z) * x;
+    case 17:
+        return (z * z - x * x) * y;
+    default:
+        return (x * x - y * y) * z;
     }
 }
 

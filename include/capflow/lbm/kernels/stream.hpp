@@ -45,8 +45,8 @@ struct LatticeView {
 
 /// Index of the cell at (x + dx, y + dy, z + dz) with periodic wrap; valid for the
 /// links that are not cut (the mask guarantees the target exists).
-CAPFLOW_HD inline Index neighbour(const LatticeShape& s, Index x, Index y, Index z, int dx,
-                                  int dy, int dz)
+CAPFLOW_HD inline Index neighbour(const LatticeShape& s, Index x, Index y, Index z, int dx, int dy,
+                                  int dz)
 {
     Index xn = x + dx, yn = y + dy, zn = z + dz;
     xn += (xn < 0) ? s.nx : 0;
