@@ -15,6 +15,15 @@ target_link_libraries(capflow_lbm PUBLIC capflow_core)
 add_library(capflow_geometry geometry/channel.cpp geometry/wall_links.cpp)
 target_link_libraries(capflow_geometry PUBLIC capflow_lbm)
 
+add_library(capflow_membrane)
+capflow_device_sources(capflow_membrane membrane/membrane.cpp)
+target_sources(capflow_membrane PRIVATE membrane/mesh.cpp)
+target_link_libraries(capflow_membrane PUBLIC capflow_core)
+
+add_library(capflow_ibm)
+capflow_device_sources(capflow_ibm ibm/coupling.cpp)
+target_link_libraries(capflow_ibm PUBLIC capflow_core)
+
 add_library(capflow_analysis analysis/bessel.cpp analysis/exact_flow.cpp)
 target_link_libraries(capflow_analysis PUBLIC capflow_geometry)
 

@@ -19,6 +19,11 @@ capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp LIBS capflow_cor
 capflow_test(test_lbm unit DEVICE SOURCES lbm/test_d3q19.cpp lbm/test_collision.cpp
              LIBS capflow_lbm)
 capflow_test(test_geometry unit SOURCES geometry/test_wall_links.cpp LIBS capflow_geometry)
+capflow_test(test_membrane unit DEVICE
+             SOURCES membrane/test_element.cpp membrane/test_forces.cpp membrane/test_mesh.cpp
+             LIBS capflow_membrane)
+capflow_test(test_ibm unit DEVICE SOURCES ibm/test_delta.cpp ibm/test_coupling.cpp
+             LIBS capflow_ibm)
 capflow_test(test_analysis unit SOURCES analysis/test_exact_flow.cpp LIBS capflow_analysis)
 capflow_test(test_io unit SOURCES io/test_scene.cpp io/test_units.cpp LIBS capflow_io)
 capflow_test(test_validation validation

@@ -1,0 +1,39 @@
+#pragma once
+/// Immersed-boundary coupling between membrane nodes and the lattice (Peskin 2002):
+/// the velocity of a node is the delta-weighted sum of the lattice velocity around it,
+/// and its force is spread back with the same weights into the Guo force field.
+/// Because the weights sum to one and have zero first moment, spreading conserves the
+/// total force and torque of the nodes (tests/ibm).
+///
+/// Coordinates are lattice coordinates: cell (i, j, k) is at (i, j, k). z is periodic
+/// (nodes carry unwrapped z, cells are taken modulo nz); x is periodic for plates;
+/// cells outside the box in x or y are skipped (they are solid: the channel lies inside
+/// its box, and a node near the wall only meets solid cells of zero velocity).
+
+#include "capflow/core/vec3.hpp"
+#include "capflow/ibm/delta.hpp"
+
+namespace capflow::ibm {
+
+struct LatticeGrid {
+    int nx = 1, ny = 1, nz = 1;
+    bool periodic_x = false;
+};
+
+/// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells).
+template <class Real>
+void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
+                          const Vec3* x, Vec3* u, Index n_nodes);
+
+/// force_field += sum over nodes of delta * F[node] (atomic adds: a cell is shared by
+/// the stencils of several nodes).
+template <class Real>
+void spread_forces(DeltaKind kind, const LatticeGrid& grid, const Vec3* x, const Vec3* force,
+                   Index n_nodes, Real* force_field);
+
+/// Zeroes the three components of the field in the slices z_first .. z_first + n_z - 1
+/// (modulo nz).
+template <class Real>
+void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field);
+
+} // namespace capflow::ibm

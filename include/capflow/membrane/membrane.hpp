@@ -1,0 +1,69 @@
+#pragma once
+/// One capsule membrane on the backend: reference state, connectivity, and the nodal
+/// forces of strain (FEM), bending (hinges) and the volume constraint.
+///
+/// Assembly is race-free and deterministic: every triangle and hinge writes its own
+/// per-node contributions, then each node gathers those of its triangles and hinges in
+/// a fixed order (compressed incidence lists). No atomics, the same sum on CPU and GPU.
+
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/core/vec3.hpp"
+#include "capflow/membrane/constitutive.hpp"
+#include "capflow/membrane/element.hpp"
+#include "capflow/membrane/mesh.hpp"
+
+#include <vector>
+
+namespace capflow::membrane {
+
+struct MembraneParameters {
+    MembraneLaw law;
+    double bending_modulus = 0.0;  ///< k_b (energy); 0: no bending stage
+    double volume_stiffness = 0.0; ///< k_v (pressure): E_v = k_v (V - V0)^2 / (2 V0); 0: none
+};
+
+/// Energy parts of a configuration (tests, diagnostics).
+struct MembraneEnergy {
+    double strain = 0.0, bending = 0.0, volume = 0.0;
+    double total() const { return strain + bending + volume; }
+};
+
+class Membrane {
+public:
+    /// The mesh as given is the stress-free reference shape.
+    Membrane(const TriangleMesh& reference, const MembraneParameters& parameters);
+
+    int n_nodes() const { return m_mesh.n_nodes(); }
+    int n_triangles() const { return m_mesh.n_triangles(); }
+    const TriangleMesh& mesh() const { return m_mesh; }
+    const MembraneParameters& parameters() const { return m_parameters; }
+    double reference_volume() const { return m_reference_volume; }
+    double reference_area() const { return m_reference_area; }
+
+    /// Forces on every node (backend arrays of n_nodes) at positions x.
+    void compute_forces(const Vec3* x, Vec3* force);
+    /// Enclosed volume at positions x (backend array); deterministic reduction.
+    double volume(const Vec3* x) const;
+    /// Energy of the configuration x (backend array).
+    MembraneEnergy energy(const Vec3* x) const;
+
+    /// Host-side per-element data for diagnostics.
+    const std::vector<ReferenceElement>& reference_elements() const { return m_elements_host; }
+
+private:
+    TriangleMesh m_mesh;
+    MembraneParameters m_parameters;
+    std::vector<ReferenceElement> m_elements_host;
+    double m_reference_volume = 0.0, m_reference_area = 0.0;
+
+    DeviceBuffer<int> m_triangles;             ///< 3 per triangle
+    DeviceBuffer<ReferenceElement> m_elements; ///< per triangle
+    DeviceBuffer<Hinge> m_hinges;
+    DeviceBuffer<double> m_theta0; ///< spontaneous angle per hinge
+    DeviceBuffer<int> m_triangle_offset, m_triangle_entries;
+    DeviceBuffer<int> m_hinge_offset, m_hinge_entries;
+    DeviceBuffer<Vec3> m_triangle_force; ///< 3 per triangle (slot order)
+    DeviceBuffer<Vec3> m_hinge_force;    ///< 4 per hinge
+};
+
+} // namespace capflow::membrane

@@ -1,0 +1,149 @@
+#include "capflow/membrane/membrane.hpp"
+
+#include "capflow/core/error.hpp"
+#include "capflow/core/launch.hpp"
+#include "capflow/membrane/bending.hpp"
+
+namespace capflow::membrane {
+
+namespace {
+
+std::vector<int> flat_triangles(const TriangleMesh& mesh)
+{
+    std::vector<int> flat;
+    flat.reserve(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        flat.insert(flat.end(), t.begin(), t.end());
+    return flat;
+}
+
+std::vector<ReferenceElement> reference_elements_of(const TriangleMesh& mesh)
+{
+    std::vector<ReferenceElement> elements;
+    elements.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        elements.push_back(
+            make_reference_element(mesh.nodes[t[0]], mesh.nodes[t[1]], mesh.nodes[t[2]]));
+    return elements;
+}
+
+std::vector<double> spontaneous_angles(const TriangleMesh& mesh, const std::vector<Hinge>& hinges)
+{
+    std::vector<double> theta0;
+    theta0.reserve(hinges.size());
+    for (const Hinge& h : hinges)
+        theta0.push_back(
+            dihedral_angle(mesh.nodes[h.a], mesh.nodes[h.b], mesh.nodes[h.c], mesh.nodes[h.d]));
+    return theta0;
+}
+
+} // namespace
+
+Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& parameters)
+    : m_mesh(reference), m_parameters(parameters), m_elements_host(reference_elements_of(reference))
+{
+    m_reference_volume = enclosed_volume(m_mesh.nodes, m_mesh);
+    m_reference_area = surface_area(m_mesh.nodes, m_mesh);
+    if (!(m_reference_volume > 0.0))
+        throw Error("Membrane: the reference mesh encloses no positive volume (orientation)");
+    const std::vector<Hinge> hinges = build_hinges(m_mesh);
+    const NodeIncidence tri = triangle_incidence(m_mesh);
+    const NodeIncidence hin = hinge_incidence(hinges, m_mesh.n_nodes());
+    m_triangles = DeviceBuffer<int>(flat_triangles(m_mesh));
+    m_elements = DeviceBuffer<ReferenceElement>(m_elements_host);
+    m_hinges = DeviceBuffer<Hinge>(hinges);
+    m_theta0 = DeviceBuffer<double>(spontaneous_angles(m_mesh, hinges));
+    m_triangle_offset = DeviceBuffer<int>(tri.offset);
+    m_triangle_entries = DeviceBuffer<int>(tri.entries);
+    m_hinge_offset = DeviceBuffer<int>(hin.offset);
+    m_hinge_entries = DeviceBuffer<int>(hin.entries);
+    m_triangle_force = DeviceBuffer<Vec3>(3 * m_mesh.triangles.size());
+    m_hinge_force = DeviceBuffer<Vec3>(4 * hinges.size());
+}
+
+void Membrane::compute_forces(const Vec3* x, Vec3* force)
+{
+    const MembraneLaw law = m_parameters.law;
+    const int* tri = m_triangles.data();
+    const ReferenceElement* ref = m_elements.data();
+    Vec3* tri_force = m_triangle_force.data();
+    for_each(n_triangles(), [=] CAPFLOW_HD(Index t) {
+        const int i0 = tri[3 * t], i1 = tri[3 * t + 1], i2 = tri[3 * t + 2];
+        element_forces(law, ref[t], x[i0], x[i1], x[i2], tri_force + 3 * t);
+    });
+
+    const bool bending = m_parameters.bending_modulus > 0.0;
+    const double kb = m_parameters.bending_modulus;
+    const Hinge* hinges = m_hinges.data();
+    const double* theta0 = m_theta0.data();
+    Vec3* hinge_force = m_hinge_force.data();
+    if (bending)
+        for_each(static_cast<Index>(m_hinges.size()), [=] CAPFLOW_HD(Index h) {
+            const Hinge g = hinges[h];
+            hinge_forces(kb, theta0[h], x[g.a], x[g.b], x[g.c], x[g.d], hinge_force + 4 * h);
+        });
+
+    // Volume constraint: F_i = -k_v (V - V0)/V0 dV/dx_i, dV/dx_i = (1/6) sum x_j x x_k
+    // over the triangles (i, j, k) around node i.
+    const double pressure = m_parameters.volume_stiffness > 0.0
+                                ? -m_parameters.volume_stiffness *
+                                      (volume(x) - m_reference_volume) / m_reference_volume
+                                : 0.0;
+    const int* t_offset = m_triangle_offset.data();
+    const int* t_entries = m_triangle_entries.data();
+    const int* h_offset = m_hinge_offset.data();
+    const int* h_entries = m_hinge_entries.data();
+    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+        Vec3 sum;
+        Vec3 volume_gradient;
+        for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
+            const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
+            sum += tri_force[3 * t + slot];
+            const Vec3& xj = x[tri[3 * t + (slot + 1) % 3]];
+            const Vec3& xk = x[tri[3 * t + (slot + 2) % 3]];
+            volume_gradient += cross(xj, xk);
+        }
+        if (bending)
+            for (int e = h_offset[i]; e < h_offset[i + 1]; ++e)
+                sum += hinge_force[4 * (h_entries[e] / 4) + h_entries[e] % 4];
+        force[i] = sum + (pressure / 6.0) * volume_gradient;
+    });
+}
+
+double Membrane::volume(const Vec3* x) const
+{
+    const int* tri = m_triangles.data();
+    return reduce(n_triangles(), 0.0, [=] CAPFLOW_HD(Index t) {
+               return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
+           }) /
+           6.0;
+}
+
+MembraneEnergy Membrane::energy(const Vec3* x) const
+{
+    MembraneEnergy e;
+    const MembraneLaw law = m_parameters.law;
+    const int* tri = m_triangles.data();
+    const ReferenceElement* ref = m_elements.data();
+    e.strain = reduce(n_triangles(), 0.0, [=] CAPFLOW_HD(Index t) {
+        const ElementStrain s =
+            element_strain(ref[t], x[tri[3 * t]], x[tri[3 * t + 1]], x[tri[3 * t + 2]]);
+        return ref[t].area * strain_energy_density(law, s.i1, s.i2);
+    });
+    if (m_parameters.bending_modulus > 0.0) {
+        const double kb = m_parameters.bending_modulus;
+        const Hinge* hinges = m_hinges.data();
+        const double* theta0 = m_theta0.data();
+        e.bending = reduce(static_cast<Index>(m_hinges.size()), 0.0, [=] CAPFLOW_HD(Index h) {
+            const Hinge g = hinges[h];
+            return kb * (1.0 - std::cos(dihedral_angle(x[g.a], x[g.b], x[g.c], x[g.d]) - theta0[h]));
+        });
+    }
+    if (m_parameters.volume_stiffness > 0.0) {
+        const double dv = volume(x) - m_reference_volume;
+        e.volume = 0.5 * m_parameters.volume_stiffness * dv * dv / m_reference_volume;
+    }
+    return e;
+}
+
+} // namespace capflow::membrane

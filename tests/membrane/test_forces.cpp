@@ -1,0 +1,130 @@
+// The assembled membrane forces: minus the gradient of the total energy, and the
+// static pressure-radius relation of an inflated sphere.
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/membrane/membrane.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace capflow::membrane {
+namespace {
+
+std::vector<Vec3> forces_at(Membrane& m, const std::vector<Vec3>& x)
+{
+    DeviceBuffer<Vec3> xd(x), fd(x.size());
+    m.compute_forces(xd.data(), fd.data());
+    return fd.to_host();
+}
+
+double energy_at(const Membrane& m, const std::vector<Vec3>& x)
+{
+    DeviceBuffer<Vec3> xd(x);
+    return m.energy(xd.data()).total();
+}
+
+/// Largest |F + dE/dx| over all node components, relative to the largest |F|, with
+/// dE/dx by central differences.
+double gradient_mismatch(const MembraneParameters& p)
+{
+    const TriangleMesh reference = icosphere(2, 1.0);
+    Membrane m(reference, p);
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> noise(-0.08, 0.08);
+    std::vector<Vec3> x = reference.nodes;
+    for (Vec3& v : x)
+        v = 1.1 * v + Vec3{noise(rng), noise(rng), noise(rng)};
+    const std::vector<Vec3> f = forces_at(m, x);
+    double worst = 0.0, scale = 0.0;
+    const double h = 1e-6;
+    for (int i = 0; i < m.n_nodes(); ++i) {
+        scale = std::max(scale, norm(f[i]));
+        for (int c = 0; c < 3; ++c) {
+            std::vector<Vec3> plus = x, minus = x;
+            double* pp = &plus[i].x;
+            double* pm = &minus[i].x;
+            pp[c] += h;
+            pm[c] -= h;
+            const double derivative = (energy_at(m, plus) - energy_at(m, minus)) / (2.0 * h);
+            const double fc = c == 0 ? f[i].x : c == 1 ? f[i].y : f[i].z;
+            worst = std::max(worst, std::abs(fc + derivative));
+        }
+    }
+    return worst / scale;
+}
+
+TEST(MembraneForces, AreMinusTheEnergyGradient)
+{
+    // Central differences with h = 1e-6 on energies of order 1: truncation
+    // ~h^2 E''' ~ 1e-12 and round-off ~1e-16 E / h ~ 1e-10, so a correct gradient
+    // matches to ~1e-9 of the largest force; 1e-7 leaves margin, while a wrong sign,
+    // factor or missing term is off by order 1.
+    MembraneParameters skalak{{LawKind::skalak, 1.0, 10.0}, 0.05, 4.0};
+    MembraneParameters neo_hookean{{LawKind::neo_hookean, 1.0, 0.0}, 0.05, 4.0};
+    EXPECT_LT(gradient_mismatch(skalak), 1e-7);
+    EXPECT_LT(gradient_mismatch(neo_hookean), 1e-7);
+    MembraneParameters bending_only{{LawKind::neo_hookean, 0.0, 0.0}, 0.3, 0.0};
+    EXPECT_LT(gradient_mismatch(bending_only), 1e-7);
+}
+
+TEST(MembraneForces, TotalForceAndTorqueVanish)
+{
+    // Internal forces of a free membrane: no net force or torque (to round-off).
+    MembraneParameters p{{LawKind::skalak, 1.0, 100.0}, 0.05, 10.0};
+    const TriangleMesh reference = icosphere(3, 1.0);
+    Membrane m(reference, p);
+    std::vector<Vec3> x = reference.nodes;
+    for (Vec3& v : x)
+        v = Vec3{1.3 * v.x, 0.9 * v.y, v.z + 0.2 * v.x * v.x};
+    const std::vector<Vec3> f = forces_at(m, x);
+    Vec3 total, torque;
+    double scale = 0.0;
+    for (int i = 0; i < m.n_nodes(); ++i) {
+        total += f[i];
+        torque += cross(x[i], f[i]);
+        scale = std::max(scale, norm(f[i]));
+    }
+    EXPECT_LT(norm(total), 1e-11 * scale * m.n_nodes());
+    EXPECT_LT(norm(torque), 1e-11 * scale * m.n_nodes());
+}
+
+/// Pressure that holds the sphere inflated by eta: the virtual work of a uniform
+/// dilation, p dV = dW, gives p = -sum F_i . x_i / (3 V).
+double inflation_pressure(const MembraneLaw& law, int level, double eta)
+{
+    const TriangleMesh reference = icosphere(level, 1.0);
+    Membrane m(reference, MembraneParameters{law, 0.0, 0.0});
+    std::vector<Vec3> x = reference.nodes;
+    for (Vec3& v : x)
+        v *= eta;
+    const std::vector<Vec3> f = forces_at(m, x);
+    double work = 0.0;
+    for (int i = 0; i < m.n_nodes(); ++i)
+        work -= dot(f[i], x[i]);
+    return work / (3.0 * enclosed_volume(x, reference));
+}
+
+TEST(MembraneForces, InflatedSphereFollowsLaplace)
+{
+    // Laplace: p = 2 tau(eta, eta) / (eta a0). A uniform dilation is a uniform strain,
+    // exact for linear elements, so what remains is the polyhedron's area-to-volume
+    // ratio against the sphere's: second order and the same for every law and stretch.
+    // Measured: 1.55e-2, 3.88e-3, 9.68e-4, 2.42e-4 at levels 2-5 (ratio 4.00). Bounds:
+    // 1.2e-3 at level 4, and a level-3/level-4 ratio in [3.8, 4.2] (second order).
+    const MembraneLaw laws[] = {{LawKind::skalak, 1.0, 100.0}, {LawKind::skalak, 1.0, 1.0},
+                                {LawKind::neo_hookean, 1.0, 0.0}};
+    for (const MembraneLaw& law : laws)
+        for (const double eta : {1.02, 1.1, 1.4}) {
+            if (law.kind == LawKind::skalak && law.skalak_c > 10.0 && eta > 1.1)
+                continue; // C = 100 at 40 % stretch: tensions of 1e3 Gs, no capsule goes there
+            const double exact = 2.0 * principal_tension(law, eta, eta) / eta;
+            const double e3 = std::abs(inflation_pressure(law, 3, eta) / exact - 1.0);
+            const double e4 = std::abs(inflation_pressure(law, 4, eta) / exact - 1.0);
+            EXPECT_LT(e4, 1.2e-3) << "law " << static_cast<int>(law.kind) << " eta " << eta;
+            EXPECT_NEAR(e3 / e4, 4.0, 0.2) << "law " << static_cast<int>(law.kind) << " eta " << eta;
+        }
+}
+
+} // namespace
+} // namespace capflow::membrane
