@@ -27,6 +27,7 @@ if(CAPFLOW_ENABLE_HDF5)
   find_package(HDF5 REQUIRED COMPONENTS C)
 endif()
 
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 

@@ -41,13 +41,14 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
       m_exact(analysis::ExactFlow::make(m_channel, m_units.viscosity, drive_of(m_units))),
       m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
       m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
-      m_lattice(lattice_shape(m_channel), slice_boundary(m_links), generic_kernel)
+      m_lattice(lattice_shape(m_channel), slice_boundary(m_links),
+                generic_kernel || scene.capsule.has_value())
 {
     const io::NumericsScene& n = scene.numerics;
     m_inputs.rates = lbm::make_collision_rates<Real>(n.collision, m_units.tau, n.trt_magic);
     m_inputs.wall_rule = scene.channel.wall;
-    // A fluid-only scene has no force field: the capsule stages will switch it on.
-    const bool with_force_field = false;
+    // Only a capsule needs the per-cell force field (the generic kernel always reads it).
+    const bool with_force_field = scene.capsule.has_value();
     m_stream_collide = lbm::select_stream_collide<Real>(n.collision, scene.channel.wall,
                                                         with_force_field, generic_kernel);
 
@@ -119,6 +120,13 @@ std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
     const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
     lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, density.data(), velocity.data());
     return velocity.to_host();
+}
+
+template <class Real>
+void FluidSimulation<Real>::velocity_in_slices(int z_first, int n_z, Real* velocity) const
+{
+    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
+    lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, z_first, n_z, velocity);
 }
 
 template <class Real>

@@ -1,5 +1,6 @@
 #include "capflow/app/commands.hpp"
-#include "capflow/app/fluid_simulation.hpp"
+#include "capflow/analysis/trajectory.hpp"
+#include "capflow/app/simulation.hpp"
 #include "capflow/core/device_info.hpp"
 #include "capflow/core/device_memory.hpp"
 #include "capflow/core/error.hpp"
@@ -62,6 +63,12 @@ void print_parameters(const io::Scene& scene, const io::LatticeUnits& u,
                    "pulsation        A = {:.4g}, omega = {:.6g} per step, {:.1f} steps per "
                    "period, Womersley alpha = {:.4g}\n",
                    u.amplitude, u.omega, 2.0 * std::numbers::pi / u.omega, u.womersley);
+    if (scene.capsule)
+        fmt::print(out,
+                   "capsule          Ca = {:.6g}: Gs = {:.6g}, k_b = {:.6g}, k_v = {:.6g} "
+                   "(lattice units), r_c0/R = {:.4g}\n",
+                   scene.capsule->capillary, u.shear_modulus, u.bending_modulus,
+                   u.volume_stiffness, scene.capsule->initial_radial_position);
     fmt::print(out, "run              {} steps to t* = {:.6g}, sample every {} steps\n", u.n_steps,
                scene.run.t_star_end, u.sample_interval);
 }
@@ -115,13 +122,61 @@ PeriodComparison compare_last_period(const std::vector<FlowSample>& samples,
     return c;
 }
 
+/// The trajectory analysis of summary.json (the paper's observables):
+/// - the fit r* = C2 exp(-C1 t*) over the approach to the axis, from t* = 0 until r*
+///   first falls below one lattice cell (ln r* is noise there), as in the paper's Fig. 2;
+/// - the focusing time T: the first t* with the centroid within one cell of the axis;
+/// - over the last two periods (pulsatile) or the last quarter of the run (steady):
+///   mean and standard deviation of r*, and the dominant frequency of r*(t*) by DFT;
+/// - the largest volume and area errors and the time means of D12 and T_iso.
+std::string capsule_summary(const io::Scene& scene, const io::LatticeUnits& u,
+                            const std::vector<double>& t, const std::vector<CapsuleSample>& c)
+{
+    std::vector<double> r;
+    double worst_volume = 0.0, worst_area = 0.0;
+    for (const CapsuleSample& s : c) {
+        r.push_back(s.r_over_R);
+        worst_volume = std::max(worst_volume, std::abs(s.volume_error));
+        worst_area = std::max(worst_area, std::abs(s.area_error));
+    }
+    const double one_cell = 1.0 / u.half_width;
+    const double focus = analysis::focusing_time(t, r, one_cell);
+    const double t_end = t.empty() ? 0.0 : t.back();
+    const analysis::ExponentialFit fit =
+        analysis::fit_exponential(t, r, 0.0, focus > 0.0 ? focus : t_end, one_cell);
+    const double period = u.pulsatile() ? 1.0 / scene.flow.pulsation_frequency : 0.0;
+    const double window_begin = u.pulsatile() ? t_end - 2.0 * period : 0.75 * t_end;
+    const analysis::WindowStats w = analysis::window_stats(t, r, window_begin);
+    double d12 = 0.0, t_iso = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+        if (t[i] >= window_begin) {
+            d12 += c[i].d12;
+            t_iso += c[i].t_iso_mean;
+            ++n;
+        }
+    return fmt::format(
+        "{{\"fit_c1\": {}, \"fit_c2\": {}, \"fit_rms_log_residual\": {}, \"fit_points\": {}, "
+        "\"focusing_time\": {}, \"window_t_star_begin\": {}, \"r_mean\": {}, \"r_sd\": {}, "
+        "\"r_dominant_frequency\": {}, \"D12_mean\": {}, \"T_iso_mean\": {}, "
+        "\"max_volume_error\": {}, \"max_area_error\": {}}}",
+        json_number(fit.c1), json_number(fit.c2), json_number(fit.rms_log_residual),
+        fit.n_points, json_number(focus), json_number(window_begin), json_number(w.mean),
+        json_number(w.standard_deviation), json_number(w.dominant_frequency),
+        json_number(n ? d12 / n : 0.0), json_number(n ? t_iso / n : 0.0),
+        json_number(worst_volume), json_number(worst_area));
+}
+
 template <class Real>
 int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
 {
-    FluidSimulation<Real> sim(scene);
+    Simulation<Real> simulation(scene);
+    FluidSimulation<Real>& sim = simulation.fluid();
+    const CapsuleStage<Real>* capsule = simulation.capsule();
+    const std::vector<std::string> stages = simulation.stages();
     const io::LatticeUnits& u = sim.units();
     print_parameters(scene, u, sim.channel(), log);
-    print_stages(sim.stages(), log);
+    print_stages(stages, log);
 
     std::filesystem::create_directories(out_dir);
     std::ofstream timeseries(out_dir + "/timeseries.csv");
@@ -129,10 +184,16 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     if (!timeseries || !profiles)
         throw Error("cannot write into the output folder '" + out_dir + "'");
     timeseries << "step,t_star,dpdz_star,flow_rate,flow_rate_exact,centreline_velocity,"
-                  "centreline_velocity_exact,l2_error\n";
+                  "centreline_velocity_exact,l2_error";
+    if (capsule)
+        timeseries << ",r_c_over_R,x_c_over_R,y_c_over_R,z_c_over_D,D12,D_shear_plane,T_iso_mean,"
+                      "T_iso_max,volume_error,area_error";
+    timeseries << "\n";
     profiles << "t_star,r_over_R,u_z_over_Vmax,exact\n";
 
     std::vector<FlowSample> samples;
+    std::vector<CapsuleSample> capsule_samples;
+    std::vector<double> sample_times;
     const auto write_sample = [&] {
         const FlowSample s = sim.sample();
         if (!std::isfinite(s.max_velocity) || s.max_velocity > 0.5) {
@@ -142,11 +203,39 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
                        s.step, s.t_star, s.max_velocity);
             return false;
         }
+        if (capsule) {
+            if (!std::isfinite(capsule->largest_value())) {
+                fmt::print(log,
+                           "error: numerical blow-up at step {} (t* = {:.6g}): a membrane node "
+                           "position or force is not finite; the run stops\n",
+                           s.step, s.t_star);
+                return false;
+            }
+            if (const long outside = capsule->nodes_outside(); outside > 0) {
+                fmt::print(log,
+                           "error: at step {} (t* = {:.6g}) {} membrane nodes lie outside the "
+                           "channel (the capsule was pushed through the wall); the run stops\n",
+                           s.step, s.t_star, outside);
+                return false;
+            }
+        }
         samples.push_back(s);
-        timeseries << fmt::format("{},{},{},{},{},{},{},{}\n", s.step, csv_number(s.t_star),
+        sample_times.push_back(s.t_star);
+        timeseries << fmt::format("{},{},{},{},{},{},{},{}", s.step, csv_number(s.t_star),
                                   csv_number(s.dpdz_star), csv_number(s.flow_rate),
                                   csv_number(s.flow_rate_exact), csv_number(s.centreline_velocity),
                                   csv_number(s.centreline_velocity_exact), csv_number(s.l2_error));
+        if (capsule) {
+            const CapsuleSample c = capsule->sample();
+            capsule_samples.push_back(c);
+            timeseries << fmt::format(",{},{},{},{},{},{},{},{},{},{}", csv_number(c.r_over_R),
+                                      csv_number(c.x_over_R), csv_number(c.y_over_R),
+                                      csv_number(c.z_over_D), csv_number(c.d12),
+                                      csv_number(c.d_shear_plane), csv_number(c.t_iso_mean),
+                                      csv_number(c.t_iso_max), csv_number(c.volume_error),
+                                      csv_number(c.area_error));
+        }
+        timeseries << "\n";
         return true;
     };
     const auto write_profile = [&] {
@@ -170,7 +259,7 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
             std::min(u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
         const auto chunk_start = clock::now();
         while (sim.step() < chunk_end)
-            sim.advance();
+            simulation.advance();
         memory::synchronize();
         stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
         if (!write_sample()) {
@@ -187,8 +276,11 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
             const double elapsed = std::chrono::duration<double>(now - start).count();
             const double eta = elapsed / static_cast<double>(sim.step()) *
                                static_cast<double>(u.n_steps - sim.step());
-            fmt::print(log, "step {:>9}/{}  t* = {:<10.5g} MLUPS = {:<9.1f} ETA {:.0f} s\n",
-                       sim.step(), u.n_steps, sim.t_star(), mlups, eta);
+            fmt::print(log, "step {:>9}/{}  t* = {:<10.5g} ", sim.step(), u.n_steps, sim.t_star());
+            if (capsule)
+                fmt::print(log, "r_c/R = {:<8.4f} D12 = {:<8.4f} ", capsule_samples.back().r_over_R,
+                           capsule_samples.back().d12);
+            fmt::print(log, "MLUPS = {:<9.1f} ETA {:.0f} s\n", mlups, eta);
             log.flush();
             last_progress = now;
         }
@@ -220,9 +312,12 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
             << ", \"omega\": " << json_number(u.omega)
             << ", \"womersley\": " << json_number(u.womersley) << "},\n";
     summary << "  \"active_stages\": [";
-    for (std::size_t i = 0; i < sim.stages().size(); ++i)
-        summary << (i ? ", " : "") << json_string(sim.stages()[i]);
+    for (std::size_t i = 0; i < stages.size(); ++i)
+        summary << (i ? ", " : "") << json_string(stages[i]);
     summary << "],\n";
+    if (capsule)
+        summary << "  \"capsule\": " << capsule_summary(scene, u, sample_times, capsule_samples)
+                << ",\n";
     summary << "  \"steps\": " << sim.step() << ",\n";
     summary << "  \"t_star\": " << json_number(sim.t_star()) << ",\n";
     summary << "  \"wall_time_s\": " << json_number(wall) << ",\n";
@@ -256,12 +351,12 @@ int check_scene(const io::Scene& scene, std::ostream& out)
     // Builds the simulation (geometry, wall links, lattice) without stepping it, so that
     // every error a run would meet at setup shows here.
     if (scene.numerics.precision == io::Precision::fp32) {
-        const FluidSimulation<float> sim(scene);
-        print_parameters(scene, sim.units(), sim.channel(), out);
+        const Simulation<float> sim(scene);
+        print_parameters(scene, sim.fluid().units(), sim.fluid().channel(), out);
         print_stages(sim.stages(), out);
     } else {
-        const FluidSimulation<double> sim(scene);
-        print_parameters(scene, sim.units(), sim.channel(), out);
+        const Simulation<double> sim(scene);
+        print_parameters(scene, sim.fluid().units(), sim.fluid().channel(), out);
         print_stages(sim.stages(), out);
     }
     return exit_done;

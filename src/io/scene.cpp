@@ -76,6 +76,16 @@ public:
         return value;
     }
 
+    bool boolean(const std::string& name, bool fallback)
+    {
+        const toml::node* node = find(name);
+        if (node == nullptr)
+            return fallback;
+        if (!node->is_boolean())
+            throw InputError(key(name), "must be true or false");
+        return *node->value<bool>();
+    }
+
     int integer(const std::string& name, int fallback, int low, int high)
     {
         const toml::node* node = find(name);
@@ -194,7 +204,7 @@ FlowScene read_flow(SectionReader& r, const ChannelScene& channel)
     return f;
 }
 
-NumericsScene read_numerics(SectionReader& r)
+NumericsScene read_numerics(SectionReader& r, bool with_capsule)
 {
     NumericsScene n;
     const std::string collision = r.choice("collision", "trt", {"bgk", "trt", "mrt"});
@@ -204,7 +214,47 @@ NumericsScene read_numerics(SectionReader& r)
     n.trt_magic = r.number("trt_magic", n.trt_magic, 0.0, 1.0, true);
     n.precision = r.choice("precision", "fp64", {"fp32", "fp64"}) == "fp32" ? Precision::fp32
                                                                             : Precision::fp64;
+    // The coupling keys are unused, hence refused, without a capsule.
+    if (with_capsule) {
+        const std::string delta = r.choice("delta", "peskin4", {"peskin4", "roma3", "linear2"});
+        n.delta = delta == "peskin4" ? ibm::DeltaKind::peskin4
+                  : delta == "roma3" ? ibm::DeltaKind::roma3
+                                     : ibm::DeltaKind::linear2;
+        n.membrane_integrator =
+            r.choice("membrane_integrator", "rk4", {"euler", "rk4"}) == "euler"
+                ? MembraneIntegrator::euler
+                : MembraneIntegrator::rk4;
+    }
     return n;
+}
+
+CapsuleScene read_capsule(SectionReader& r)
+{
+    CapsuleScene c;
+    c.shape = r.choice("shape", "sphere", {"sphere", "biconcave"}) == "biconcave"
+                  ? CapsuleShape::biconcave
+                  : CapsuleShape::sphere;
+    c.law = r.choice("law", "skalak", {"skalak", "neo-hookean"}) == "neo-hookean"
+                ? membrane::LawKind::neo_hookean
+                : membrane::LawKind::skalak;
+    c.capillary = r.number("Ca", c.capillary, 0.0, 100.0, true);
+    if (c.law == membrane::LawKind::skalak)
+        c.skalak_c = r.number("skalak_C", c.skalak_c, 0.0, 1e4);
+    c.bending_modulus = r.number("bending_modulus", c.bending_modulus, 0.0, 10.0);
+    c.volume_stiffness = r.number("volume_stiffness", c.volume_stiffness, 0.0, 1e5);
+    c.volume_projection = r.boolean("volume_projection", c.volume_projection);
+    c.viscosity_ratio = r.number("viscosity_ratio", c.viscosity_ratio, 0.0, 1e3, true);
+    if (c.viscosity_ratio != 1.0)
+        throw InputError(r.key("viscosity_ratio"),
+                         "is " + format_number(c.viscosity_ratio) +
+                             "; this version supports only 1 (the inner-fluid indicator and "
+                             "viscosity field are not implemented yet)");
+    c.initial_radial_position =
+        r.number("initial_radial_position", c.initial_radial_position, 0.0, 1.0);
+    c.initial_axial_position =
+        r.number("initial_axial_position", c.initial_axial_position, 0.0, 1.0);
+    c.mesh_level = r.integer("mesh_level", c.mesh_level, 2, 6);
+    return c;
 }
 
 RunScene read_run(SectionReader& r)
@@ -232,11 +282,9 @@ Scene parse_scene(const std::string& text, const std::string& name)
     }
     for (const auto& [key, node] : root) {
         const std::string k(key.str());
-        if (k == "capsule")
-            throw InputError("capsule", "capsules are not implemented in this version of "
-                                        "capflow yet (fluid-only scenes)");
-        if (k != "channel" && k != "flow" && k != "numerics" && k != "run")
-            throw InputError(k, "unknown section (allowed: [channel] [flow] [numerics] [run])");
+        if (k != "channel" && k != "flow" && k != "numerics" && k != "run" && k != "capsule")
+            throw InputError(k, "unknown section (allowed: [channel] [flow] [capsule] "
+                                "[numerics] [run])");
     }
     Scene scene;
     scene.name = name;
@@ -247,8 +295,13 @@ Scene parse_scene(const std::string& text, const std::string& name)
     SectionReader flow(section(root, "flow"), "flow");
     scene.flow = read_flow(flow, scene.channel);
     flow.finish();
+    if (const toml::table* capsule_table = section(root, "capsule")) {
+        SectionReader capsule(capsule_table, "capsule");
+        scene.capsule = read_capsule(capsule);
+        capsule.finish();
+    }
     SectionReader numerics(section(root, "numerics"), "numerics");
-    scene.numerics = read_numerics(numerics);
+    scene.numerics = read_numerics(numerics, scene.capsule.has_value());
     numerics.finish();
     SectionReader run(section(root, "run"), "run");
     scene.run = read_run(run);
@@ -281,6 +334,28 @@ std::string to_string(lbm::CollisionKind kind)
 std::string to_string(lbm::WallRuleKind kind)
 {
     return kind == lbm::WallRuleKind::bouzidi ? "bouzidi" : "bounce-back";
+}
+
+std::string to_string(membrane::LawKind law)
+{
+    return law == membrane::LawKind::skalak ? "skalak" : "neo-hookean";
+}
+
+std::string to_string(ibm::DeltaKind delta)
+{
+    return delta == ibm::DeltaKind::peskin4 ? "peskin4"
+           : delta == ibm::DeltaKind::roma3 ? "roma3"
+                                            : "linear2";
+}
+
+std::string to_string(MembraneIntegrator integrator)
+{
+    return integrator == MembraneIntegrator::rk4 ? "rk4" : "euler";
+}
+
+std::string to_string(CapsuleShape shape)
+{
+    return shape == CapsuleShape::sphere ? "sphere" : "biconcave";
 }
 
 std::string to_string(Precision precision)

@@ -90,6 +90,31 @@ LatticeUnits derive_units(const Scene& scene)
                                  " are needed: lower f* or max_velocity, or raise the "
                                  "resolution");
     }
+    if (scene.capsule) {
+        const CapsuleScene& k = *scene.capsule;
+        u.shear_modulus = u.viscosity * u.shear_rate * u.a0 / k.capillary;
+        u.bending_modulus = k.bending_modulus * u.shear_modulus * u.a0 * u.a0;
+        u.volume_stiffness = k.volume_stiffness * u.shear_modulus / u.a0;
+        // The capsule and its kernel support must start inside the fluid.
+        const double support = ibm::delta_half_width(scene.numerics.delta);
+        const double outer = k.initial_radial_position * u.half_width + u.a0 + support;
+        if (c.shape != geometry::Shape::plates && outer >= u.half_width)
+            throw InputError("capsule.initial_radial_position",
+                             "puts the capsule (a0 = " + str(u.a0) + " cells, kernel support " +
+                                 str(support) + ") " + str(outer) +
+                                 " cells from the axis, beyond the wall at " +
+                                 str(u.half_width) + ": allowed r_c0/R < " +
+                                 str((u.half_width - u.a0 - support) / u.half_width));
+        if (c.shape == geometry::Shape::plates && u.a0 + support >= u.half_width)
+            throw InputError("channel.radius_over_a0",
+                             "leaves no room for the capsule between the plates: H must exceed "
+                             "a0 plus the kernel support (" +
+                                 str(u.a0 + support) + " cells)");
+        if (2.0 * (u.a0 + support) > c.length_over_a0 * c.cells_per_a0)
+            throw InputError("channel.length_over_a0",
+                             "is shorter than the capsule and its kernel support (" +
+                                 str(2.0 * (u.a0 + support)) + " cells)");
+    }
     u.n_steps = std::lround(scene.run.t_star_end * u.steps_per_t_star);
     u.sample_interval = std::max(1L, std::lround(scene.run.sample_every * u.steps_per_t_star));
     u.profile_interval = std::max(1L, std::lround(scene.run.profile_every * u.steps_per_t_star));

@@ -69,6 +69,46 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
 }
 
 template <class Real>
+void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
+                             const Real* body_force, int z_first, int n_z, Real* velocity)
+{
+    const Real* f = lattice.populations();
+    const LatticeView<Real> v = lattice.view(wall);
+    const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
+    const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
+    const Index n_slice = v.shape.n_slice();
+    const auto nz = static_cast<int>(v.shape.nz);
+    if (n_z > nz) {
+        z_first = 0;
+        n_z = nz;
+    }
+    for_each(n_slice * n_z, [=] CAPFLOW_HD(Index i) {
+        const Index n = v.n_cells;
+        int k = (z_first + static_cast<int>(i / n_slice)) % nz;
+        if (k < 0)
+            k += nz;
+        const Index slice_node = i % n_slice;
+        const Index cell = static_cast<Index>(k) * n_slice + slice_node;
+        if (v.kind[slice_node] == 0) {
+            velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
+            return;
+        }
+        Real g[n_velocities];
+        pull<RuntimeWallRule>(f, v, cell, g);
+        Real fx = bx, fy = by, fz = bz;
+        if (force != nullptr) {
+            fx += force[cell];
+            fy += force[n + cell];
+            fz += force[2 * n + cell];
+        }
+        const Moments<Real> m = moments_of(g, fx, fy, fz);
+        velocity[cell] = m.ux;
+        velocity[n + cell] = m.uy;
+        velocity[2 * n + cell] = m.uz;
+    });
+}
+
+template <class Real>
 void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
                             const Real* body_force)
 {
@@ -122,6 +162,8 @@ void shift_density(Lattice<Real>& lattice, double delta)
                                                                bool);                              \
     template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
                                         Real*);                                                    \
+    template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,  \
+                                                int, int, Real*);                                 \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
     template double total_density_deviation<Real>(const Lattice<Real>&);                           \

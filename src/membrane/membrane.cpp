@@ -59,6 +59,27 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
     m_hinge_entries = DeviceBuffer<int>(hin.entries);
     m_triangle_force = DeviceBuffer<Vec3>(3 * m_mesh.triangles.size());
     m_hinge_force = DeviceBuffer<Vec3>(4 * hinges.size());
+    m_volume_gradient = DeviceBuffer<Vec3>(m_mesh.nodes.size());
+}
+
+void Membrane::project_volume(Vec3* x)
+{
+    const int* tri = m_triangles.data();
+    const int* t_offset = m_triangle_offset.data();
+    const int* t_entries = m_triangle_entries.data();
+    Vec3* gradient = m_volume_gradient.data();
+    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+        Vec3 g;
+        for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
+            const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
+            g += cross(x[tri[3 * t + (slot + 1) % 3]], x[tri[3 * t + (slot + 2) % 3]]);
+        }
+        gradient[i] = (1.0 / 6.0) * g;
+    });
+    const double norm2 =
+        reduce(n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return dot(gradient[i], gradient[i]); });
+    const double step = (m_reference_volume - volume(x)) / norm2;
+    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) { x[i] += step * gradient[i]; });
 }
 
 void Membrane::compute_forces(const Vec3* x, Vec3* force)

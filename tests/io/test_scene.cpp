@@ -72,7 +72,32 @@ TEST(Scene, RefusesUnknownKeysAndSections)
 {
     EXPECT_NE(error_of("[channel]\nradius = 2.0\n").find("channel.radius"), std::string::npos);
     EXPECT_NE(error_of("[fluid]\nRe = 1.0\n").find("unknown section"), std::string::npos);
-    EXPECT_NE(error_of("[capsule]\nCa = 0.1\n").find("capsule"), std::string::npos);
+    EXPECT_NE(error_of("[capsule]\nCa = 0.1\nradius = 1.0\n").find("capsule.radius"),
+              std::string::npos);
+    // The coupling keys exist only with a capsule: unused, hence refused, without one.
+    EXPECT_NE(error_of("[numerics]\ndelta = \"roma3\"\n").find("numerics.delta"),
+              std::string::npos);
+}
+
+TEST(Scene, ReadsTheCapsule)
+{
+    const Scene s = parse_scene("[capsule]\nlaw = \"neo-hookean\"\nCa = 0.2\n"
+                                "initial_radial_position = 0.4\nmesh_level = 3\n"
+                                "[numerics]\ndelta = \"roma3\"\nmembrane_integrator = \"euler\"\n",
+                                "capsule.toml");
+    ASSERT_TRUE(s.capsule.has_value());
+    EXPECT_EQ(s.capsule->law, membrane::LawKind::neo_hookean);
+    EXPECT_DOUBLE_EQ(s.capsule->capillary, 0.2);
+    EXPECT_EQ(s.capsule->mesh_level, 3);
+    EXPECT_EQ(s.numerics.delta, ibm::DeltaKind::roma3);
+    EXPECT_EQ(s.numerics.membrane_integrator, MembraneIntegrator::euler);
+    // skalak_C belongs to the Skalak law: unused (refused) for neo-Hookean.
+    EXPECT_NE(error_of("[capsule]\nlaw = \"neo-hookean\"\nskalak_C = 10.0\n")
+                  .find("capsule.skalak_C"),
+              std::string::npos);
+    EXPECT_NE(error_of("[capsule]\nviscosity_ratio = 5.0\n").find("capsule.viscosity_ratio"),
+              std::string::npos);
+    EXPECT_NE(error_of("[capsule]\nmesh_level = 7\n").find("[2, 6]"), std::string::npos);
 }
 
 TEST(Scene, RefusesWrongTypesAndRanges)

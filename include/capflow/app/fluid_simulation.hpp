@@ -67,10 +67,15 @@ public:
     static constexpr long mass_correction_interval = 64;
     /// u (SoA x, y, z) of every cell at the current time, on the host.
     std::vector<Real> velocity_to_host() const;
-
-private:
+    /// u of the cells in slices z_first .. z_first + n_z - 1 (mod nz) into a backend
+    /// array of 3 n_cells (the immersed boundary's interpolation source).
+    void velocity_in_slices(int z_first, int n_z, Real* velocity) const;
+    /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
+    Real* force_field() { return m_lattice.force_field(); }
+    /// Uniform body force along z at a step (the drive).
     double body_force_z(long step) const;
 
+private:
     io::Scene m_scene;
     io::LatticeUnits m_units;
     geometry::Channel m_channel;

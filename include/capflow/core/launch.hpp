@@ -42,7 +42,9 @@ __global__ void __launch_bounds__(block_size) for_each_kernel(Index n, F f)
 template <class T, class F>
 __global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity, F f, T* partial)
 {
-    __shared__ T shared[block_size];
+    // Raw storage: __shared__ variables cannot have constructors (T may have them).
+    __shared__ alignas(T) unsigned char storage[block_size * sizeof(T)];
+    T* shared = reinterpret_cast<T*>(storage);
     T sum = identity;
     for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
          i += static_cast<Index>(gridDim.x) * block_size)

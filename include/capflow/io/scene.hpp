@@ -7,8 +7,10 @@
 /// module turns them into lattice units.
 
 #include "capflow/geometry/channel.hpp"
+#include "capflow/ibm/delta.hpp"
 #include "capflow/lbm/kernels/collision.hpp"
 #include "capflow/lbm/kernels/stream.hpp"
+#include "capflow/membrane/constitutive.hpp"
 
 #include <optional>
 #include <string>
@@ -38,10 +40,29 @@ struct FlowScene {
     InitialFlow initial = InitialFlow::developed;
 };
 
+enum class CapsuleShape { sphere, biconcave };
+enum class MembraneIntegrator { euler, rk4 };
+
+struct CapsuleScene {
+    CapsuleShape shape = CapsuleShape::sphere;
+    membrane::LawKind law = membrane::LawKind::skalak;
+    double capillary = 0.05;              ///< Ca = mu0 gamma a0 / Gs
+    double skalak_c = 100.0;              ///< C of the Skalak law
+    double bending_modulus = 0.0;         ///< k_b / (Gs a0^2); 0: no bending stage
+    double volume_stiffness = 0.0;        ///< k_v / (Gs / a0) of the volume penalty; 0: none
+    bool volume_projection = true;        ///< restore the volume each step (projection)
+    double viscosity_ratio = 1.0;         ///< lambda (only 1 in this version)
+    double initial_radial_position = 0.0; ///< r_c0 / R, displaced along +x
+    double initial_axial_position = 0.5;  ///< z_c0 / L
+    int mesh_level = 4;                   ///< icosphere subdivisions (4: 5120 triangles)
+};
+
 struct NumericsScene {
     lbm::CollisionKind collision = lbm::CollisionKind::trt;
     double trt_magic = 3.0 / 16.0;
     Precision precision = Precision::fp64;
+    ibm::DeltaKind delta = ibm::DeltaKind::peskin4;            ///< with a capsule only
+    MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4; ///< with a capsule only
 };
 
 struct RunScene {
@@ -58,6 +79,7 @@ struct Scene {
     FlowScene flow;
     NumericsScene numerics;
     RunScene run;
+    std::optional<CapsuleScene> capsule; ///< absent: no membrane, no coupling stages
 };
 
 /// Parses and validates scene text; name is used in messages.
@@ -68,5 +90,9 @@ Scene read_scene(const std::string& path);
 std::string to_string(lbm::CollisionKind kind);
 std::string to_string(lbm::WallRuleKind kind);
 std::string to_string(Precision precision);
+std::string to_string(membrane::LawKind law);
+std::string to_string(ibm::DeltaKind delta);
+std::string to_string(MembraneIntegrator integrator);
+std::string to_string(CapsuleShape shape);
 
 } // namespace capflow::io

@@ -8,6 +8,8 @@
 /// Shear drive (plates moving at +-U): gamma = U/H, Re = gamma a0^2 / nu, t* = gamma t.
 /// Limits (refused with the key and the range): 0.505 <= tau <= 10; peak lattice
 /// velocity (1 + |A|) Vmax <= 0.2, i.e. Mach <= 0.35; at least 50 steps per period.
+/// A capsule must lie inside the channel with the delta kernel's support clear of the
+/// wall: r_c0 R + a0 + (half-width of the kernel) < R, and fit the periodic length.
 
 #include "capflow/geometry/channel.hpp"
 #include "capflow/io/scene.hpp"
@@ -39,6 +41,12 @@ struct LatticeUnits {
     long sample_interval = 1;   ///< steps between samples
     long profile_interval = 1;  ///< steps between profiles
     bool pulsatile() const { return amplitude != 0.0 && omega > 0.0; }
+
+    // Capsule (zero without one). Ca = mu0 gamma a0 / Gs with gamma = gamma_m =
+    // Vmax/(4R) (pressure drive, the paper) or U/H (shear); rho = 1, mu0 = nu.
+    double shear_modulus = 0.0;    ///< Gs
+    double bending_modulus = 0.0;  ///< k_b = (k_b/(Gs a0^2)) Gs a0^2
+    double volume_stiffness = 0.0; ///< k_v = (k_v a0/Gs) Gs / a0
 };
 
 /// Derives lattice units and checks stability and accuracy limits.

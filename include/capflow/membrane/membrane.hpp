@@ -42,6 +42,12 @@ public:
 
     /// Forces on every node (backend arrays of n_nodes) at positions x.
     void compute_forces(const Vec3* x, Vec3* force);
+    /// Restores the reference volume by one Newton step along the volume gradient:
+    /// x_i += d dV/dx_i with d = (V0 - V) / sum |dV/dx_i|^2, which leaves a residual of
+    /// second order in (V - V0) (below 1e-12 relative for the leaks of one step).
+    /// Counters the slow leakage of the immersed boundary through the membrane
+    /// (the role of the volume constraint of Freund 2007 in the paper).
+    void project_volume(Vec3* x);
     /// Enclosed volume at positions x (backend array); deterministic reduction.
     double volume(const Vec3* x) const;
     /// Energy of the configuration x (backend array).
@@ -64,6 +70,7 @@ private:
     DeviceBuffer<int> m_hinge_offset, m_hinge_entries;
     DeviceBuffer<Vec3> m_triangle_force; ///< 3 per triangle (slot order)
     DeviceBuffer<Vec3> m_hinge_force;    ///< 4 per hinge
+    DeviceBuffer<Vec3> m_volume_gradient; ///< per node
 };
 
 } // namespace capflow::membrane

@@ -1,0 +1,70 @@
+#pragma once
+/// The capsule stages of a step: interpolate the fluid velocity to the membrane nodes,
+/// advance them (no-slip; Euler or the paper's explicit RK4 over the frozen field),
+/// compute the membrane forces at the new positions and spread them into the Guo force
+/// field for the fluid step that follows.
+///
+/// Node positions are lattice coordinates (cell (i, j, k) at (i, j, k)), z unwrapped:
+/// a capsule that crosses the periodic end keeps a continuous z.
+
+#include "capflow/analysis/capsule_shape.hpp"
+#include "capflow/app/fluid_simulation.hpp"
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/ibm/coupling.hpp"
+#include "capflow/membrane/membrane.hpp"
+
+#include <string>
+#include <vector>
+
+namespace capflow::app {
+
+struct CapsuleSample {
+    double r_over_R = 0.0;  ///< centroid distance from the axis over R (tube, duct); |x|/H plates
+    double x_over_R = 0.0, y_over_R = 0.0;
+    double z_over_D = 0.0;  ///< unwrapped axial centroid over D = 2R (2H)
+    double d12 = 0.0;       ///< Taylor parameter of the equivalent ellipsoid
+    double d_shear_plane = 0.0; ///< Taylor parameter in the y-z plane (shear flow)
+    double t_iso_mean = 0.0, t_iso_max = 0.0; ///< over Gs
+    double volume_error = 0.0, area_error = 0.0; ///< relative to the reference shape
+};
+
+template <class Real>
+class CapsuleStage {
+public:
+    CapsuleStage(const io::Scene& scene, const FluidSimulation<Real>& fluid);
+
+    /// The coupling part of one step; call before fluid.advance().
+    void advance(FluidSimulation<Real>& fluid);
+    CapsuleSample sample() const;
+    /// Nodes outside the channel (a capsule pushed through the wall): must stay 0.
+    long nodes_outside() const;
+    /// Largest |x| of any node coordinate or force (NaN if any is NaN): blow-up watch.
+    double largest_value() const;
+
+    const std::vector<std::string>& stages() const { return m_stages; }
+    const membrane::Membrane& membrane() const { return m_membrane; }
+    std::vector<Vec3> positions() const { return m_x.to_host(); }
+
+private:
+    void interpolate(const Vec3* x, Vec3* u) const;
+    /// Slices touched by the stencils of nodes with z in [z_low, z_high], padded.
+    void slab(double pad, int& first, int& count) const;
+
+    io::Scene m_scene;
+    io::LatticeUnits m_units;
+    geometry::Channel m_channel;
+    ibm::LatticeGrid m_grid;
+    ibm::DeltaKind m_delta;
+    bool m_rk4;
+    membrane::Membrane m_membrane;
+    double m_axis_x, m_axis_y;
+    DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
+    DeviceBuffer<Real> m_velocity;  ///< 3 n_cells, valid only in the slab being used
+    int m_spread_first = 0, m_spread_count = 0;
+    std::vector<std::string> m_stages;
+};
+
+extern template class CapsuleStage<float>;
+extern template class CapsuleStage<double>;
+
+} // namespace capflow::app

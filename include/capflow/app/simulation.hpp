@@ -1,0 +1,51 @@
+#pragma once
+/// A Simulation assembled from the scene's stages: the fluid always, the capsule
+/// (membrane, coupling) only when the scene has one.
+
+#include "capflow/app/capsule_stage.hpp"
+#include "capflow/app/fluid_simulation.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace capflow::app {
+
+template <class Real>
+class Simulation {
+public:
+    explicit Simulation(const io::Scene& scene) : m_fluid(scene)
+    {
+        if (scene.capsule)
+            m_capsule = std::make_unique<CapsuleStage<Real>>(scene, m_fluid);
+    }
+
+    /// One time step: the capsule's coupling (it fills the force field), then the fluid.
+    void advance()
+    {
+        if (m_capsule)
+            m_capsule->advance(m_fluid);
+        m_fluid.advance();
+    }
+
+    FluidSimulation<Real>& fluid() { return m_fluid; }
+    const FluidSimulation<Real>& fluid() const { return m_fluid; }
+    const CapsuleStage<Real>* capsule() const { return m_capsule.get(); }
+
+    /// The active stages in the order a step runs them.
+    std::vector<std::string> stages() const
+    {
+        std::vector<std::string> all;
+        if (m_capsule)
+            all = m_capsule->stages();
+        all.insert(all.begin(), m_fluid.stages().front()); // the drive comes first
+        all.insert(all.end(), m_fluid.stages().begin() + 1, m_fluid.stages().end());
+        return all;
+    }
+
+private:
+    FluidSimulation<Real> m_fluid;
+    std::unique_ptr<CapsuleStage<Real>> m_capsule;
+};
+
+} // namespace capflow::app

@@ -1,0 +1,210 @@
+#include "capflow/app/capsule_stage.hpp"
+
+#include "capflow/core/error.hpp"
+#include "capflow/core/launch.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace capflow::app {
+
+namespace {
+
+/// Range of z: a monoid under + (min of lows, max of highs) for reduce.
+struct ZRange {
+    double low, high;
+    CAPFLOW_HD ZRange operator+(const ZRange& o) const
+    {
+        return {low < o.low ? low : o.low, high > o.high ? high : o.high};
+    }
+};
+
+membrane::TriangleMesh reference_mesh(const io::CapsuleScene& c, double a0)
+{
+    return c.shape == io::CapsuleShape::biconcave ? membrane::biconcave(c.mesh_level, a0)
+                                                  : membrane::icosphere(c.mesh_level, a0);
+}
+
+membrane::MembraneParameters parameters_of(const io::CapsuleScene& c, const io::LatticeUnits& u)
+{
+    membrane::MembraneParameters p;
+    p.law = {c.law, u.shear_modulus, c.skalak_c};
+    p.bending_modulus = u.bending_modulus;
+    p.volume_stiffness = u.volume_stiffness;
+    return p;
+}
+
+/// y = x + s k over n nodes.
+void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
+{
+    for_each(n, [=] CAPFLOW_HD(Index i) { y[i] = x[i] + s * k[i]; });
+}
+
+} // namespace
+
+template <class Real>
+CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, const FluidSimulation<Real>& fluid)
+    : m_scene(scene), m_units(fluid.units()), m_channel(fluid.channel()),
+      m_grid{m_channel.nx, m_channel.ny, m_channel.nz, m_channel.periodic_x()},
+      m_delta(scene.numerics.delta),
+      m_rk4(scene.numerics.membrane_integrator == io::MembraneIntegrator::rk4),
+      m_membrane(reference_mesh(*scene.capsule, m_units.a0), parameters_of(*scene.capsule, m_units)),
+      m_axis_x(0.5 * (m_channel.nx - 1)), m_axis_y(0.5 * (m_channel.ny - 1))
+{
+    const io::CapsuleScene& c = *scene.capsule;
+    const Index n = m_membrane.n_nodes();
+    // The capsule starts in its reference shape, displaced along +x from the axis
+    // (plates: from the mid-plane x = nx/2, the shear plane y-z through its centre).
+    const Vec3 centre{m_axis_x + c.initial_radial_position * m_units.half_width, m_axis_y,
+                      c.initial_axial_position * m_channel.nz - 0.5};
+    std::vector<Vec3> x = m_membrane.mesh().nodes;
+    for (Vec3& v : x)
+        v += centre;
+    m_x = DeviceBuffer<Vec3>(x);
+    m_force = DeviceBuffer<Vec3>(n);
+    for (auto& k : m_k)
+        k = DeviceBuffer<Vec3>(n);
+    m_trial = DeviceBuffer<Vec3>(n);
+    m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_channel.nx) * m_channel.ny *
+                                    m_channel.nz);
+    fill(m_velocity.data(), static_cast<Index>(m_velocity.size()), Real(0));
+
+    m_stages.push_back("membrane: " + io::to_string(c.law) + " FEM on " +
+                       std::to_string(m_membrane.n_triangles()) + " triangles (" +
+                       io::to_string(c.shape) + ", level " + std::to_string(c.mesh_level) + ")");
+    if (m_units.bending_modulus > 0.0)
+        m_stages.push_back("bending: dihedral, k_b/(Gs a0^2) = " +
+                           std::to_string(c.bending_modulus));
+    if (c.volume_projection)
+        m_stages.push_back("volume constraint: projection onto V0 every step");
+    if (m_units.volume_stiffness > 0.0)
+        m_stages.push_back("volume penalty: k_v a0/Gs = " + std::to_string(c.volume_stiffness));
+    m_stages.push_back("coupling: " + io::to_string(m_delta) + " interpolation, " +
+                       io::to_string(scene.numerics.membrane_integrator) +
+                       " node advance, spreading into the force field");
+}
+
+template <class Real>
+void CapsuleStage<Real>::slab(double pad, int& first, int& count) const
+{
+    const Vec3* x = m_x.data();
+    const double inf = std::numeric_limits<double>::infinity();
+    const ZRange r = reduce(m_membrane.n_nodes(), ZRange{inf, -inf},
+                            [=] CAPFLOW_HD(Index i) { return ZRange{x[i].z, x[i].z}; });
+    first = static_cast<int>(std::floor(r.low - pad));
+    count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
+}
+
+template <class Real>
+void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u) const
+{
+    ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes());
+}
+
+template <class Real>
+void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
+{
+    const Index n = m_membrane.n_nodes();
+    const double support = ibm::delta_half_width(m_delta);
+    // Velocity where the stencils of this step can reach: the nodes move less than a
+    // cell per step (lattice velocities < 0.2), so one cell of padding covers RK4's
+    // trial positions.
+    int first = 0, count = 0;
+    slab(support + 1.0, first, count);
+    fluid.velocity_in_slices(first, count, m_velocity.data());
+
+    Vec3* x = m_x.data();
+    if (m_rk4) {
+        Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
+        Vec3* trial = m_trial.data();
+        interpolate(x, k1);
+        add_scaled(x, 0.5, k1, trial, n);
+        interpolate(trial, k2);
+        add_scaled(x, 0.5, k2, trial, n);
+        interpolate(trial, k3);
+        add_scaled(x, 1.0, k3, trial, n);
+        interpolate(trial, k4);
+        for_each(n, [=] CAPFLOW_HD(Index i) {
+            x[i] += (1.0 / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        });
+    } else {
+        Vec3* u = m_k[0].data();
+        interpolate(x, u);
+        for_each(n, [=] CAPFLOW_HD(Index i) { x[i] += u[i]; });
+    }
+    if (m_scene.capsule->volume_projection)
+        m_membrane.project_volume(x);
+
+    m_membrane.compute_forces(x, m_force.data());
+    Real* field = fluid.force_field();
+    if (m_spread_count > 0)
+        ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
+    slab(support, m_spread_first, m_spread_count);
+    ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
+}
+
+template <class Real>
+long CapsuleStage<Real>::nodes_outside() const
+{
+    const Vec3* x = m_x.data();
+    const double ax = m_axis_x, ay = m_axis_y, r = m_units.half_width;
+    const double hx = m_channel.shape == geometry::Shape::duct ? m_channel.half_width_x : r;
+    const int shape = static_cast<int>(m_channel.shape);
+    const int tube = static_cast<int>(geometry::Shape::tube);
+    const int plates = static_cast<int>(geometry::Shape::plates);
+    return reduce(m_membrane.n_nodes(), 0L, [=] CAPFLOW_HD(Index i) {
+        const double dx = x[i].x - ax, dy = x[i].y - ay;
+        bool inside;
+        if (shape == tube)
+            inside = dx * dx + dy * dy < r * r;
+        else if (shape == plates)
+            inside = dy * dy < r * r;
+        else
+            inside = dx * dx < hx * hx && dy * dy < r * r;
+        return inside ? 0L : 1L;
+    });
+}
+
+template <class Real>
+double CapsuleStage<Real>::largest_value() const
+{
+    const Vec3* x = m_x.data();
+    const Vec3* f = m_force.data();
+    const double ax = m_axis_x, ay = m_axis_y;
+    // A sum of magnitudes: any NaN or infinity in a node makes it non-finite.
+    return reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) {
+        const double z_check = std::isfinite(x[i].z) ? 0.0 : x[i].z;
+        return std::fabs(x[i].x - ax) + std::fabs(x[i].y - ay) + std::fabs(f[i].x) +
+               std::fabs(f[i].y) + std::fabs(f[i].z) + z_check;
+    });
+}
+
+template <class Real>
+CapsuleSample CapsuleStage<Real>::sample() const
+{
+    const std::vector<Vec3> x = m_x.to_host();
+    const analysis::CapsuleShape shape = analysis::measure_shape(x, m_membrane.mesh(), 0);
+    const analysis::TensionStats tension = analysis::membrane_tensions(
+        x, m_membrane.mesh(), m_membrane.reference_elements(), m_membrane.parameters().law);
+    CapsuleSample s;
+    const double h = m_units.half_width;
+    s.x_over_R = (shape.centroid.x - m_axis_x) / h;
+    s.y_over_R = (shape.centroid.y - m_axis_y) / h;
+    s.r_over_R = m_channel.shape == geometry::Shape::plates
+                     ? std::abs(s.y_over_R)
+                     : std::sqrt(s.x_over_R * s.x_over_R + s.y_over_R * s.y_over_R);
+    s.z_over_D = (shape.centroid.z + 0.5) / (2.0 * h);
+    s.d12 = shape.taylor_d12;
+    s.d_shear_plane = shape.taylor_shear_plane;
+    const double gs = m_units.shear_modulus;
+    s.t_iso_mean = tension.t_iso_mean / gs;
+    s.t_iso_max = tension.t_iso_max / gs;
+    s.volume_error = shape.volume / m_membrane.reference_volume() - 1.0;
+    s.area_error = shape.area / m_membrane.reference_area() - 1.0;
+    return s;
+}
+
+template class CapsuleStage<float>;
+template class CapsuleStage<double>;
+
+} // namespace capflow::app
