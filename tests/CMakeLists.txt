@@ -28,7 +28,7 @@ capflow_test(test_analysis unit SOURCES analysis/test_exact_flow.cpp LIBS capflo
 capflow_test(test_io unit SOURCES io/test_scene.cpp io/test_units.cpp LIBS capflow_io)
 capflow_test(test_validation validation
              SOURCES validation/test_poiseuille.cpp validation/test_womersley.cpp
-                     validation/test_couette.cpp
+                     validation/test_couette.cpp validation/test_capsule.cpp
              LIBS capflow_app)
 
 # The command line: exit codes and messages of bad input, and a short demo-sized run.
@@ -39,6 +39,14 @@ add_test(NAME cli.unknown_key COMMAND capflow check
          ${PROJECT_SOURCE_DIR}/tests/io/scenes/unknown_key.toml)
 set_tests_properties(cli.unknown_key PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "channel.radius.*unknown key")
+add_test(NAME cli.capsule_at_the_wall COMMAND capflow check
+         ${PROJECT_SOURCE_DIR}/tests/io/scenes/capsule_at_wall.toml)
+set_tests_properties(cli.capsule_at_the_wall PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "capsule.initial_radial_position.*allowed r_c0/R")
+add_test(NAME cli.check_capsule_demo COMMAND capflow check
+         ${PROJECT_SOURCE_DIR}/inputs/capsule_demo.toml)
+set_tests_properties(cli.check_capsule_demo PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "membrane: skalak FEM.*coupling: peskin4")
 add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
 set_tests_properties(cli.check_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "active stages")

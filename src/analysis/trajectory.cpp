@@ -47,8 +47,7 @@ double focusing_time(const std::vector<double>& t, const std::vector<double>& r,
     return -1.0;
 }
 
-WindowStats window_stats(const std::vector<double>& t, const std::vector<double>& r,
-                         double t_begin)
+WindowStats window_stats(const std::vector<double>& t, const std::vector<double>& r, double t_begin)
 {
     WindowStats s;
     std::vector<double> tw, rw;

@@ -44,11 +44,13 @@ void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
 
 template <class Real>
 CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, const FluidSimulation<Real>& fluid)
-    : m_scene(scene), m_units(fluid.units()), m_channel(fluid.channel()),
-      m_grid{m_channel.nx, m_channel.ny, m_channel.nz, m_channel.periodic_x()},
+    : m_scene(scene), m_units(fluid.units()),
+      m_channel(fluid.channel()), m_grid{m_channel.nx, m_channel.ny, m_channel.nz,
+                                         m_channel.periodic_x()},
       m_delta(scene.numerics.delta),
       m_rk4(scene.numerics.membrane_integrator == io::MembraneIntegrator::rk4),
-      m_membrane(reference_mesh(*scene.capsule, m_units.a0), parameters_of(*scene.capsule, m_units)),
+      m_membrane(reference_mesh(*scene.capsule, m_units.a0),
+                 parameters_of(*scene.capsule, m_units)),
       m_axis_x(0.5 * (m_channel.nx - 1)), m_axis_y(0.5 * (m_channel.ny - 1))
 {
     const io::CapsuleScene& c = *scene.capsule;
@@ -89,8 +91,9 @@ void CapsuleStage<Real>::slab(double pad, int& first, int& count) const
 {
     const Vec3* x = m_x.data();
     const double inf = std::numeric_limits<double>::infinity();
-    const ZRange r = reduce(m_membrane.n_nodes(), ZRange{inf, -inf},
-                            [=] CAPFLOW_HD(Index i) { return ZRange{x[i].z, x[i].z}; });
+    const ZRange r = reduce(m_membrane.n_nodes(), ZRange{inf, -inf}, [=] CAPFLOW_HD(Index i) {
+        return ZRange{x[i].z, x[i].z};
+    });
     first = static_cast<int>(std::floor(r.low - pad));
     count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
 }

@@ -1,5 +1,5 @@
-#include "capflow/app/commands.hpp"
 #include "capflow/analysis/trajectory.hpp"
+#include "capflow/app/commands.hpp"
 #include "capflow/app/simulation.hpp"
 #include "capflow/core/device_info.hpp"
 #include "capflow/core/device_memory.hpp"
@@ -67,8 +67,8 @@ void print_parameters(const io::Scene& scene, const io::LatticeUnits& u,
         fmt::print(out,
                    "capsule          Ca = {:.6g}: Gs = {:.6g}, k_b = {:.6g}, k_v = {:.6g} "
                    "(lattice units), r_c0/R = {:.4g}\n",
-                   scene.capsule->capillary, u.shear_modulus, u.bending_modulus,
-                   u.volume_stiffness, scene.capsule->initial_radial_position);
+                   scene.capsule->capillary, u.shear_modulus, u.bending_modulus, u.volume_stiffness,
+                   scene.capsule->initial_radial_position);
     fmt::print(out, "run              {} steps to t* = {:.6g}, sample every {} steps\n", u.n_steps,
                scene.run.t_star_end, u.sample_interval);
 }
@@ -160,12 +160,15 @@ std::string capsule_summary(const io::Scene& scene, const io::LatticeUnits& u,
         "\"focusing_time\": {}, \"window_t_star_begin\": {}, \"r_mean\": {}, \"r_sd\": {}, "
         "\"r_dominant_frequency\": {}, \"D12_mean\": {}, \"T_iso_mean\": {}, "
         "\"max_volume_error\": {}, \"max_area_error\": {}}}",
-        json_number(fit.c1), json_number(fit.c2), json_number(fit.rms_log_residual),
-        fit.n_points, json_number(focus), json_number(window_begin), json_number(w.mean),
+        json_number(fit.c1), json_number(fit.c2), json_number(fit.rms_log_residual), fit.n_points,
+        json_number(focus), json_number(window_begin), json_number(w.mean),
         json_number(w.standard_deviation), json_number(w.dominant_frequency),
-        json_number(n ? d12 / n : 0.0), json_number(n ? t_iso / n : 0.0),
-        json_number(worst_volume), json_number(worst_area));
+        json_number(n ? d12 / n : 0.0), json_number(n ? t_iso / n : 0.0), json_number(worst_volume),
+        json_number(worst_area));
 }
+
+/// Steps between two checks that every membrane node is inside the channel.
+constexpr long capsule_check_interval = 16;
 
 template <class Real>
 int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
@@ -214,7 +217,9 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
             if (const long outside = capsule->nodes_outside(); outside > 0) {
                 fmt::print(log,
                            "error: at step {} (t* = {:.6g}) {} membrane nodes lie outside the "
-                           "channel (the capsule was pushed through the wall); the run stops\n",
+                           "channel: the capsule reached the wall, which the lattice does not "
+                           "resolve here (raise channel.cells_per_a0 or start the capsule "
+                           "further from the wall); the run stops\n",
                            s.step, s.t_star, outside);
                 return false;
             }
@@ -228,12 +233,11 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
         if (capsule) {
             const CapsuleSample c = capsule->sample();
             capsule_samples.push_back(c);
-            timeseries << fmt::format(",{},{},{},{},{},{},{},{},{},{}", csv_number(c.r_over_R),
-                                      csv_number(c.x_over_R), csv_number(c.y_over_R),
-                                      csv_number(c.z_over_D), csv_number(c.d12),
-                                      csv_number(c.d_shear_plane), csv_number(c.t_iso_mean),
-                                      csv_number(c.t_iso_max), csv_number(c.volume_error),
-                                      csv_number(c.area_error));
+            timeseries << fmt::format(
+                ",{},{},{},{},{},{},{},{},{},{}", csv_number(c.r_over_R), csv_number(c.x_over_R),
+                csv_number(c.y_over_R), csv_number(c.z_over_D), csv_number(c.d12),
+                csv_number(c.d_shear_plane), csv_number(c.t_iso_mean), csv_number(c.t_iso_max),
+                csv_number(c.volume_error), csv_number(c.area_error));
         }
         timeseries << "\n";
         return true;
@@ -258,8 +262,14 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
         const long chunk_end =
             std::min(u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
         const auto chunk_start = clock::now();
-        while (sim.step() < chunk_end)
+        bool capsule_left = false;
+        while (sim.step() < chunk_end && !capsule_left) {
             simulation.advance();
+            // A membrane node that crosses the wall is caught within capsule_check_interval
+            // steps, before its force, spread into solid cells, can corrupt the flow.
+            if (capsule && sim.step() % capsule_check_interval == 0)
+                capsule_left = capsule->nodes_outside() > 0;
+        }
         memory::synchronize();
         stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
         if (!write_sample()) {

@@ -95,10 +95,10 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
 }
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
-    template void interpolate_velocity<Real>(DeltaKind, const LatticeGrid&, const Real*,         \
-                                             const Vec3*, Vec3*, Index);                          \
-    template void spread_forces<Real>(DeltaKind, const LatticeGrid&, const Vec3*, const Vec3*,   \
-                                      Index, Real*);                                             \
+    template void interpolate_velocity<Real>(DeltaKind, const LatticeGrid&, const Real*,           \
+                                             const Vec3*, Vec3*, Index);                           \
+    template void spread_forces<Real>(DeltaKind, const LatticeGrid&, const Vec3*, const Vec3*,     \
+                                      Index, Real*);                                               \
     template void clear_slices<Real>(const LatticeGrid&, int, int, Real*);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)

@@ -220,10 +220,9 @@ NumericsScene read_numerics(SectionReader& r, bool with_capsule)
         n.delta = delta == "peskin4" ? ibm::DeltaKind::peskin4
                   : delta == "roma3" ? ibm::DeltaKind::roma3
                                      : ibm::DeltaKind::linear2;
-        n.membrane_integrator =
-            r.choice("membrane_integrator", "rk4", {"euler", "rk4"}) == "euler"
-                ? MembraneIntegrator::euler
-                : MembraneIntegrator::rk4;
+        n.membrane_integrator = r.choice("membrane_integrator", "rk4", {"euler", "rk4"}) == "euler"
+                                    ? MembraneIntegrator::euler
+                                    : MembraneIntegrator::rk4;
     }
     return n;
 }

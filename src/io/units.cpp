@@ -95,16 +95,18 @@ LatticeUnits derive_units(const Scene& scene)
         u.shear_modulus = u.viscosity * u.shear_rate * u.a0 / k.capillary;
         u.bending_modulus = k.bending_modulus * u.shear_modulus * u.a0 * u.a0;
         u.volume_stiffness = k.volume_stiffness * u.shear_modulus / u.a0;
-        // The capsule and its kernel support must start inside the fluid.
+        // The membrane must start inside the fluid with at least half a cell to the wall
+        // (the kernel's support may reach solid cells: they hold the wall's zero velocity
+        // and take no force).
         const double support = ibm::delta_half_width(scene.numerics.delta);
-        const double outer = k.initial_radial_position * u.half_width + u.a0 + support;
-        if (c.shape != geometry::Shape::plates && outer >= u.half_width)
-            throw InputError("capsule.initial_radial_position",
-                             "puts the capsule (a0 = " + str(u.a0) + " cells, kernel support " +
-                                 str(support) + ") " + str(outer) +
-                                 " cells from the axis, beyond the wall at " +
-                                 str(u.half_width) + ": allowed r_c0/R < " +
-                                 str((u.half_width - u.a0 - support) / u.half_width));
+        const double outer = k.initial_radial_position * u.half_width + u.a0;
+        if (c.shape != geometry::Shape::plates && outer + 0.5 > u.half_width)
+            throw InputError(
+                "capsule.initial_radial_position",
+                "puts the membrane (a0 = " + str(u.a0) + " cells) " + str(outer) +
+                    " cells from the axis, within half a cell of the wall at " + str(u.half_width) +
+                    ": allowed r_c0/R <= " + str((u.half_width - u.a0 - 0.5) / u.half_width) +
+                    " at this resolution");
         if (c.shape == geometry::Shape::plates && u.a0 + support >= u.half_width)
             throw InputError("channel.radius_over_a0",
                              "leaves no room for the capsule between the plates: H must exceed "

@@ -162,8 +162,8 @@ void shift_density(Lattice<Real>& lattice, double delta)
                                                                bool);                              \
     template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
                                         Real*);                                                    \
-    template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,  \
-                                                int, int, Real*);                                 \
+    template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,   \
+                                                int, int, Real*);                                  \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
     template double total_density_deviation<Real>(const Lattice<Real>&);                           \

@@ -106,10 +106,10 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
 
     // Volume constraint: F_i = -k_v (V - V0)/V0 dV/dx_i, dV/dx_i = (1/6) sum x_j x x_k
     // over the triangles (i, j, k) around node i.
-    const double pressure = m_parameters.volume_stiffness > 0.0
-                                ? -m_parameters.volume_stiffness *
-                                      (volume(x) - m_reference_volume) / m_reference_volume
-                                : 0.0;
+    const double pressure =
+        m_parameters.volume_stiffness > 0.0
+            ? -m_parameters.volume_stiffness * (volume(x) - m_reference_volume) / m_reference_volume
+            : 0.0;
     const int* t_offset = m_triangle_offset.data();
     const int* t_entries = m_triangle_entries.data();
     const int* h_offset = m_hinge_offset.data();
@@ -134,9 +134,10 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
 double Membrane::volume(const Vec3* x) const
 {
     const int* tri = m_triangles.data();
-    return reduce(n_triangles(), 0.0, [=] CAPFLOW_HD(Index t) {
-               return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
-           }) /
+    return reduce(n_triangles(), 0.0,
+                  [=] CAPFLOW_HD(Index t) {
+                      return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
+                  }) /
            6.0;
 }
 
@@ -157,7 +158,8 @@ MembraneEnergy Membrane::energy(const Vec3* x) const
         const double* theta0 = m_theta0.data();
         e.bending = reduce(static_cast<Index>(m_hinges.size()), 0.0, [=] CAPFLOW_HD(Index h) {
             const Hinge g = hinges[h];
-            return kb * (1.0 - std::cos(dihedral_angle(x[g.a], x[g.b], x[g.c], x[g.d]) - theta0[h]));
+            return kb *
+                   (1.0 - std::cos(dihedral_angle(x[g.a], x[g.b], x[g.c], x[g.d]) - theta0[h]));
         });
     }
     if (m_parameters.volume_stiffness > 0.0) {

@@ -12,14 +12,17 @@ namespace capflow::membrane {
 
 namespace {
 
-Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
+Vec3 unit(const Vec3& v)
+{
+    return (1.0 / norm(v)) * v;
+}
 
 TriangleMesh icosahedron()
 {
     const double p = 0.5 * (1.0 + std::sqrt(5.0));
     TriangleMesh m;
-    m.nodes = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-               {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+    m.nodes = {{-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+               {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
     for (Vec3& v : m.nodes)
         v = unit(v);
     m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
@@ -75,8 +78,7 @@ TriangleMesh biconcave(int level, double radius)
     const double c0 = 0.2072, c2 = 2.0026, c4 = -1.1228;
     for (Vec3& v : m.nodes) {
         const double r2 = std::min(v.x * v.x + v.y * v.y, 1.0);
-        const double half_thickness =
-            0.5 * std::sqrt(1.0 - r2) * (c0 + c2 * r2 + c4 * r2 * r2);
+        const double half_thickness = 0.5 * std::sqrt(1.0 - r2) * (c0 + c2 * r2 + c4 * r2 * r2);
         v = {radius * v.x, radius * v.y, radius * std::copysign(half_thickness, v.z)};
     }
     return m;

@@ -92,9 +92,9 @@ TEST(Scene, ReadsTheCapsule)
     EXPECT_EQ(s.numerics.delta, ibm::DeltaKind::roma3);
     EXPECT_EQ(s.numerics.membrane_integrator, MembraneIntegrator::euler);
     // skalak_C belongs to the Skalak law: unused (refused) for neo-Hookean.
-    EXPECT_NE(error_of("[capsule]\nlaw = \"neo-hookean\"\nskalak_C = 10.0\n")
-                  .find("capsule.skalak_C"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of("[capsule]\nlaw = \"neo-hookean\"\nskalak_C = 10.0\n").find("capsule.skalak_C"),
+        std::string::npos);
     EXPECT_NE(error_of("[capsule]\nviscosity_ratio = 5.0\n").find("capsule.viscosity_ratio"),
               std::string::npos);
     EXPECT_NE(error_of("[capsule]\nmesh_level = 7\n").find("[2, 6]"), std::string::npos);

@@ -20,7 +20,9 @@ double tension_from_forces(const MembraneLaw& law, double eta1, double eta2, Ele
 {
     const ReferenceElement ref = make_reference_element(X[0], X[1], X[2]);
     const double c = std::cos(0.7), s = std::sin(0.7);
-    const auto rotate = [&](const Vec3& v) { return Vec3{v.x, c * v.y - s * v.z, s * v.y + c * v.z}; };
+    const auto rotate = [&](const Vec3& v) {
+        return Vec3{v.x, c * v.y - s * v.z, s * v.y + c * v.z};
+    };
     Vec3 x[3], dx[3];
     for (int a = 0; a < 3; ++a) {
         x[a] = rotate({eta1 * X[a].x, eta2 * X[a].y, 0.0});
@@ -54,9 +56,9 @@ TEST(Element, UniaxialStretchGivesTheAnalyticTensions)
         const double c = sk.skalak_c;
         const double eta2_sk = std::sqrt((1.0 + c * eta1 * eta1) / (1.0 + c * std::pow(eta1, 4)));
         const double tau_sk = tension_from_forces(sk, eta1, eta2_sk, &s);
-        const double expected = 2.0 * eta1 / eta2_sk *
-                                (eta1 * eta1 - 1.0 +
-                                 c * eta2_sk * eta2_sk * (eta1 * eta1 * eta2_sk * eta2_sk - 1.0));
+        const double expected =
+            2.0 * eta1 / eta2_sk *
+            (eta1 * eta1 - 1.0 + c * eta2_sk * eta2_sk * (eta1 * eta1 * eta2_sk * eta2_sk - 1.0));
         EXPECT_NEAR(tau_sk, expected, 1e-12 * std::abs(expected));
         EXPECT_NEAR(principal_tension(sk, eta1, eta2_sk), expected, 1e-12 * std::abs(expected));
         EXPECT_NEAR(principal_tension(sk, eta2_sk, eta1), 0.0, 1e-10);

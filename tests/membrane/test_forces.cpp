@@ -112,7 +112,8 @@ TEST(MembraneForces, InflatedSphereFollowsLaplace)
     // ratio against the sphere's: second order and the same for every law and stretch.
     // Measured: 1.55e-2, 3.88e-3, 9.68e-4, 2.42e-4 at levels 2-5 (ratio 4.00). Bounds:
     // 1.2e-3 at level 4, and a level-3/level-4 ratio in [3.8, 4.2] (second order).
-    const MembraneLaw laws[] = {{LawKind::skalak, 1.0, 100.0}, {LawKind::skalak, 1.0, 1.0},
+    const MembraneLaw laws[] = {{LawKind::skalak, 1.0, 100.0},
+                                {LawKind::skalak, 1.0, 1.0},
                                 {LawKind::neo_hookean, 1.0, 0.0}};
     for (const MembraneLaw& law : laws)
         for (const double eta : {1.02, 1.1, 1.4}) {
@@ -122,7 +123,8 @@ TEST(MembraneForces, InflatedSphereFollowsLaplace)
             const double e3 = std::abs(inflation_pressure(law, 3, eta) / exact - 1.0);
             const double e4 = std::abs(inflation_pressure(law, 4, eta) / exact - 1.0);
             EXPECT_LT(e4, 1.2e-3) << "law " << static_cast<int>(law.kind) << " eta " << eta;
-            EXPECT_NEAR(e3 / e4, 4.0, 0.2) << "law " << static_cast<int>(law.kind) << " eta " << eta;
+            EXPECT_NEAR(e3 / e4, 4.0, 0.2)
+                << "law " << static_cast<int>(law.kind) << " eta " << eta;
         }
 }
 

@@ -12,9 +12,9 @@ namespace capflow::analysis {
 
 struct CapsuleShape {
     double volume = 0.0, area = 0.0;
-    Vec3 centroid;              ///< of the enclosed volume
-    double semi_axes[3] = {};   ///< of the equivalent ellipsoid, descending
-    double taylor_d12 = 0.0;    ///< (a1 - a2)/(a1 + a2), largest and smallest semi-axis
+    Vec3 centroid;                   ///< of the enclosed volume
+    double semi_axes[3] = {};        ///< of the equivalent ellipsoid, descending
+    double taylor_d12 = 0.0;         ///< (a1 - a2)/(a1 + a2), largest and smallest semi-axis
     double taylor_shear_plane = 0.0; ///< same in the plane normal to `plane_normal`
 };
 

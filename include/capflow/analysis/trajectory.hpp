@@ -20,8 +20,7 @@ ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<d
                                double t_begin, double t_end, double r_floor);
 
 /// First t* at which r* <= threshold; negative if never.
-double focusing_time(const std::vector<double>& t, const std::vector<double>& r,
-                     double threshold);
+double focusing_time(const std::vector<double>& t, const std::vector<double>& r, double threshold);
 
 struct WindowStats {
     double mean = 0.0, standard_deviation = 0.0;

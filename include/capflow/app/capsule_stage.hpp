@@ -19,12 +19,12 @@
 namespace capflow::app {
 
 struct CapsuleSample {
-    double r_over_R = 0.0;  ///< centroid distance from the axis over R (tube, duct); |x|/H plates
+    double r_over_R = 0.0; ///< centroid distance from the axis over R (tube, duct); |x|/H plates
     double x_over_R = 0.0, y_over_R = 0.0;
-    double z_over_D = 0.0;  ///< unwrapped axial centroid over D = 2R (2H)
-    double d12 = 0.0;       ///< Taylor parameter of the equivalent ellipsoid
-    double d_shear_plane = 0.0; ///< Taylor parameter in the y-z plane (shear flow)
-    double t_iso_mean = 0.0, t_iso_max = 0.0; ///< over Gs
+    double z_over_D = 0.0;                       ///< unwrapped axial centroid over D = 2R (2H)
+    double d12 = 0.0;                            ///< Taylor parameter of the equivalent ellipsoid
+    double d_shear_plane = 0.0;                  ///< Taylor parameter in the y-z plane (shear flow)
+    double t_iso_mean = 0.0, t_iso_max = 0.0;    ///< over Gs
     double volume_error = 0.0, area_error = 0.0; ///< relative to the reference shape
 };
 
@@ -59,7 +59,7 @@ private:
     membrane::Membrane m_membrane;
     double m_axis_x, m_axis_y;
     DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
-    DeviceBuffer<Real> m_velocity;  ///< 3 n_cells, valid only in the slab being used
+    DeviceBuffer<Real> m_velocity; ///< 3 n_cells, valid only in the slab being used
     int m_spread_first = 0, m_spread_count = 0;
     std::vector<std::string> m_stages;
 };

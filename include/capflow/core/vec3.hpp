@@ -33,11 +33,26 @@ struct Vec3 {
     }
 };
 
-CAPFLOW_HD inline Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
-CAPFLOW_HD inline Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
-CAPFLOW_HD inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-CAPFLOW_HD inline Vec3 operator*(double s, Vec3 a) { return a *= s; }
-CAPFLOW_HD inline Vec3 operator*(Vec3 a, double s) { return a *= s; }
+CAPFLOW_HD inline Vec3 operator+(Vec3 a, const Vec3& b)
+{
+    return a += b;
+}
+CAPFLOW_HD inline Vec3 operator-(Vec3 a, const Vec3& b)
+{
+    return a -= b;
+}
+CAPFLOW_HD inline Vec3 operator-(const Vec3& a)
+{
+    return {-a.x, -a.y, -a.z};
+}
+CAPFLOW_HD inline Vec3 operator*(double s, Vec3 a)
+{
+    return a *= s;
+}
+CAPFLOW_HD inline Vec3 operator*(Vec3 a, double s)
+{
+    return a *= s;
+}
 CAPFLOW_HD inline double dot(const Vec3& a, const Vec3& b)
 {
     return a.x * b.x + a.y * b.y + a.z * b.z;
@@ -46,6 +61,9 @@ CAPFLOW_HD inline Vec3 cross(const Vec3& a, const Vec3& b)
 {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-CAPFLOW_HD inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+CAPFLOW_HD inline double norm(const Vec3& a)
+{
+    return std::sqrt(dot(a, a));
+}
 
 } // namespace capflow

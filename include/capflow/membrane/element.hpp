@@ -47,7 +47,7 @@ inline ReferenceElement make_reference_element(const Vec3& x0, const Vec3& x1, c
 
 /// The in-plane strain of a deformed element.
 struct ElementStrain {
-    Vec3 g[2];        ///< deformed tangent vectors
+    Vec3 g[2]; ///< deformed tangent vectors
     double c11, c12, c22;
     double i1, i2;
     double eta1, eta2; ///< principal stretches, eta1 >= eta2
@@ -74,8 +74,7 @@ CAPFLOW_HD inline ElementStrain element_strain(const ReferenceElement& r, const 
 
 /// Forces on the three nodes of the element (f[a], force units), and its energy.
 CAPFLOW_HD inline double element_forces(const MembraneLaw& law, const ReferenceElement& r,
-                                        const Vec3& x0, const Vec3& x1, const Vec3& x2,
-                                        Vec3 f[3])
+                                        const Vec3& x0, const Vec3& x1, const Vec3& x2, Vec3 f[3])
 {
     const ElementStrain s = element_strain(r, x0, x1, x2);
     const EnergyDerivatives w = energy_derivatives(law, s.i1, s.i2);
