@@ -58,6 +58,22 @@ else
   record "CPU vs GPU Womersley (fp64)" "$(tail -1 "$out/compare.txt")"
 fi
 
+step "CPU and GPU runs of a capsule scene (fp64)"
+sed 's/^t_star_end = .*/t_star_end = 2.0/' inputs/capsule_demo.toml > "$out/capsule_short.toml"
+build/host/src/capflow run "$out/capsule_short.toml" --out "$out/capsule-cpu" > /dev/null
+build/gpu/src/capflow run "$out/capsule_short.toml" --out "$out/capsule-gpu" | tail -2
+# Spreading adds with atomics in a different order on each backend: round-off
+# differences, amplified by nothing stiff over 1600 steps; 1e-8 bounds them.
+$py tools/compare_runs.py "$out/capsule-cpu" "$out/capsule-gpu" --tol 1e-8 > "$out/compare-capsule.txt" || true
+record "CPU vs GPU capsule (fp64)" "$(tail -1 "$out/compare-capsule.txt")"
+
+step "capsule stage cost on the paper's lattice (80 x 80 x 320, 5120 triangles)"
+for prec in fp32 fp64; do
+  sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$out/fig5_$prec.toml"
+  build/gpu/src/capflow bench --scene "$out/fig5_$prec.toml" --steps 200 --repeats 7 --warmup 50 \
+    --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
+done
+
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
@@ -81,3 +97,4 @@ fi
 step "summary"
 printf '%s\n' "${summary[@]}"
 grep -E "^(specialised|generic)" "$out/bench.txt" || true
+cat "$out/bench-capsule.txt" || true

@@ -1,5 +1,6 @@
 #include "capflow/app/commands.hpp"
 #include "capflow/app/fluid_simulation.hpp"
+#include "capflow/app/simulation.hpp"
 #include "capflow/core/device_info.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/core/stopwatch.hpp"
@@ -86,10 +87,70 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     return result;
 }
 
+/// Median seconds per call of `work` over o.repeats repeats of o.steps calls.
+template <class Work>
+double median_per_step(const BenchOptions& o, Work work)
+{
+    Stopwatch watch;
+    std::vector<double> per_step;
+    for (int r = 0; r < o.repeats; ++r) {
+        watch.start();
+        for (int s = 0; s < o.steps; ++s)
+            work();
+        per_step.push_back(watch.stop() / o.steps);
+    }
+    std::sort(per_step.begin(), per_step.end());
+    return per_step[per_step.size() / 2];
+}
+
+/// The stages of a scene's step timed apart: the whole step, the fluid alone and the
+/// capsule's coupling alone (interpolation, advance, membrane forces, spreading).
+template <class Real>
+int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostream& out,
+                       std::ostream* json)
+{
+    Simulation<Real> sim(scene);
+    for (int s = 0; s < o.warmup; ++s)
+        sim.advance();
+    const double step = median_per_step(o, [&] { sim.advance(); });
+    const double fluid = median_per_step(o, [&] { sim.fluid().advance(); });
+    const double capsule =
+        sim.capsule() ? median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }) : 0.0;
+    const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
+    fmt::print(out, "scene {} ({}): {} fluid cells{}\n", scene.name,
+               io::to_string(scene.numerics.precision), sim.fluid().n_fluid_cells(),
+               sim.capsule() ? fmt::format(", capsule of {} triangles",
+                                           sim.capsule()->membrane().n_triangles())
+                             : "");
+    fmt::print(out, "{:<28} {:>12}\n", "stage", "ms per step");
+    fmt::print(out, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
+    fmt::print(out, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
+    if (sim.capsule())
+        fmt::print(out, "{:<28} {:>12.4f}   (full step / fluid = {:.3f})\n", "capsule stages",
+                   1e3 * capsule, step / fluid);
+    if (json)
+        *json << fmt::format("{{\"scene\": \"{}\", \"precision\": \"{}\", \"fluid_cells\": {}, "
+                             "\"step_s\": {:.6e}, \"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, "
+                             "\"mlups\": {:.2f}}}\n",
+                             scene.name, io::to_string(scene.numerics.precision),
+                             sim.fluid().n_fluid_cells(), step, fluid, capsule, mlups);
+    return exit_done;
+}
+
 } // namespace
 
 int bench(const BenchOptions& o, std::ostream& out)
 {
+    if (!o.scene.empty()) {
+        const io::Scene scene = io::read_scene(o.scene);
+        std::ofstream json;
+        if (!o.json.empty())
+            json.open(o.json, std::ios::app);
+        fmt::print(out, "device: {} ({})\n", query_device().name, query_device().backend);
+        return scene.numerics.precision == io::Precision::fp32
+                   ? bench_scene_stages<float>(o, scene, out, json ? &json : nullptr)
+                   : bench_scene_stages<double>(o, scene, out, json ? &json : nullptr);
+    }
     const DeviceInfo device = query_device();
     std::vector<std::string> precisions;
     if (o.precision == "both" || o.precision == "fp32")

@@ -88,6 +88,8 @@ int main(int argc, char** argv)
     bench->add_option("--peak-bandwidth", bench_options.peak_bandwidth,
                       "copy bandwidth in bytes/s (read + write) for the roofline ratio");
     bench->add_option("--json", bench_options.json, "append results as JSON lines to this file");
+    bench->add_option("--scene", bench_options.scene,
+                      "time the stages of a scene's step (fluid, capsule) instead");
 
     CLI11_PARSE(cli, argc, argv);
 

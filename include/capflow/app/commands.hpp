@@ -35,6 +35,7 @@ struct BenchOptions {
     int warmup = 20;
     double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
     std::string json;                ///< write results as JSON lines here too
+    std::string scene; ///< time the stages of this scene's full step instead (capsule cost)
 };
 
 /// Times the fused kernel after warm-up; prints MLUPS, bytes per update, bandwidth ratio.

@@ -31,6 +31,7 @@ public:
     FluidSimulation<Real>& fluid() { return m_fluid; }
     const FluidSimulation<Real>& fluid() const { return m_fluid; }
     const CapsuleStage<Real>* capsule() const { return m_capsule.get(); }
+    CapsuleStage<Real>* capsule() { return m_capsule.get(); }
 
     /// The active stages in the order a step runs them.
     std::vector<std::string> stages() const
