@@ -34,6 +34,17 @@ membrane::MembraneParameters parameters_of(const io::CapsuleScene& c, const io::
     return p;
 }
 
+/// The slices [first, first + count) that hold every node's z, padded by `pad` cells.
+void slices_around(const Vec3* x, Index n, double pad, int& first, int& count)
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    const ZRange r = reduce(n, ZRange{inf, -inf}, [=] CAPFLOW_HD(Index i) {
+        return ZRange{x[i].z, x[i].z};
+    });
+    first = static_cast<int>(std::floor(r.low - pad));
+    count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
+}
+
 /// y = x + s k over n nodes.
 void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
 {
@@ -87,18 +98,6 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, const FluidSimulation<R
 }
 
 template <class Real>
-void CapsuleStage<Real>::slab(double pad, int& first, int& count) const
-{
-    const Vec3* x = m_x.data();
-    const double inf = std::numeric_limits<double>::infinity();
-    const ZRange r = reduce(m_membrane.n_nodes(), ZRange{inf, -inf}, [=] CAPFLOW_HD(Index i) {
-        return ZRange{x[i].z, x[i].z};
-    });
-    first = static_cast<int>(std::floor(r.low - pad));
-    count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
-}
-
-template <class Real>
 void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u) const
 {
     ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes());
@@ -113,7 +112,7 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     // cell per step (lattice velocities < 0.2), so one cell of padding covers RK4's
     // trial positions.
     int first = 0, count = 0;
-    slab(support + 1.0, first, count);
+    slices_around(m_x.data(), n, support + 1.0, first, count);
     fluid.velocity_in_slices(first, count, m_velocity.data());
 
     Vec3* x = m_x.data();
@@ -142,7 +141,7 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     Real* field = fluid.force_field();
     if (m_spread_count > 0)
         ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
-    slab(support, m_spread_first, m_spread_count);
+    slices_around(x, n, support, m_spread_first, m_spread_count);
     ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
 }
 

@@ -47,8 +47,6 @@ public:
 
 private:
     void interpolate(const Vec3* x, Vec3* u) const;
-    /// Slices touched by the stencils of nodes with z in [z_low, z_high], padded.
-    void slab(double pad, int& first, int& count) const;
 
     io::Scene m_scene;
     io::LatticeUnits m_units;
