@@ -24,6 +24,13 @@ add_library(capflow_ibm)
 capflow_device_sources(capflow_ibm ibm/coupling.cpp)
 target_link_libraries(capflow_ibm PUBLIC capflow_core)
 
+add_library(capflow_parallel parallel/communicator.cpp parallel/decomposition.cpp)
+capflow_device_sources(capflow_parallel parallel/halo_exchange.cpp)
+target_link_libraries(capflow_parallel PUBLIC capflow_lbm)
+if(CAPFLOW_ENABLE_MPI)
+  target_link_libraries(capflow_parallel PRIVATE MPI::MPI_C)
+endif()
+
 add_library(capflow_analysis analysis/bessel.cpp analysis/exact_flow.cpp
             analysis/capsule_shape.cpp analysis/trajectory.cpp)
 target_link_libraries(capflow_analysis PUBLIC capflow_geometry capflow_membrane
@@ -36,7 +43,7 @@ target_link_libraries(capflow_io PUBLIC capflow_geometry capflow_membrane capflo
 add_library(capflow_app app/fluid_simulation.cpp app/run_scene.cpp app/bench.cpp app/info.cpp)
 capflow_device_sources(capflow_app app/capsule_stage.cpp)
 target_link_libraries(capflow_app PUBLIC capflow_io capflow_analysis capflow_lbm capflow_membrane
-                      capflow_ibm PRIVATE fmt::fmt)
+                      capflow_ibm capflow_parallel PRIVATE fmt::fmt)
 target_compile_definitions(capflow_app PRIVATE CAPFLOW_VERSION="${PROJECT_VERSION}"
                            CAPFLOW_GIT_COMMIT="${CAPFLOW_GIT_COMMIT}")
 if(CAPFLOW_ENABLE_HDF5)

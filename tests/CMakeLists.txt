@@ -50,3 +50,33 @@ set_tests_properties(cli.check_capsule_demo PROPERTIES LABELS unit
 add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
 set_tests_properties(cli.check_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "active stages")
+
+# MPI tests: the same binaries on 1, 2 and 3 ranks (label mpi), one OpenMP thread per
+# rank so that atomic spreading adds in a fixed order.
+if(CAPFLOW_ENABLE_MPI)
+  function(capflow_mpi_test name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;RANKS" ${ARGN})
+    add_executable(${name})
+    capflow_device_sources(${name} ${ARG_SOURCES})
+    target_sources(${name} PRIVATE parallel/mpi_main.cpp)
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest MPI::MPI_C)
+    foreach(ranks ${ARG_RANKS})
+      add_test(NAME ${name}.ranks${ranks}
+               COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
+                       $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
+      set_tests_properties(${name}.ranks${ranks} PROPERTIES LABELS mpi PROCESSORS ${ranks}
+        ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+    endforeach()
+  endfunction()
+
+  capflow_mpi_test(test_parallel SOURCES parallel/test_halo.cpp parallel/test_distributed.cpp
+                   LIBS capflow_app RANKS 1 2 3)
+
+  # More ranks than slices: refused with the count the channel allows.
+  add_test(NAME cli.too_many_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:capflow> check
+                   ${PROJECT_SOURCE_DIR}/inputs/validation/poiseuille_tube.toml)
+  set_tests_properties(cli.too_many_ranks PROPERTIES LABELS mpi PROCESSORS 3
+    PASS_REGULAR_EXPRESSION "run on at most 1 ranks"
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()

@@ -1,5 +1,6 @@
 #include "capflow/app/capsule_stage.hpp"
 
+#include "capflow/core/device_memory.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/core/launch.hpp"
 
@@ -54,11 +55,16 @@ void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
 } // namespace
 
 template <class Real>
-CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, const FluidSimulation<Real>& fluid)
+CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& fluid)
     : m_scene(scene), m_units(fluid.units()),
-      m_channel(fluid.channel()), m_grid{m_channel.nx, m_channel.ny, m_channel.nz,
-                                         m_channel.periodic_x()},
-      m_delta(scene.numerics.delta),
+      m_channel(fluid.channel()), m_grid{m_channel.nx,
+                                         m_channel.ny,
+                                         m_channel.nz,
+                                         m_channel.periodic_x(),
+                                         fluid.slabs().local_begin(),
+                                         fluid.slabs().local_count(),
+                                         1},
+      m_comm(fluid.communicator()), m_slabs(fluid.slabs()), m_delta(scene.numerics.delta),
       m_rk4(scene.numerics.membrane_integrator == io::MembraneIntegrator::rk4),
       m_membrane(reference_mesh(*scene.capsule, m_units.a0),
                  parameters_of(*scene.capsule, m_units)),
@@ -78,8 +84,7 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, const FluidSimulation<R
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
     m_trial = DeviceBuffer<Vec3>(n);
-    m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_channel.nx) * m_channel.ny *
-                                    m_channel.nz);
+    m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_grid.n_cells()));
     fill(m_velocity.data(), static_cast<Index>(m_velocity.size()), Real(0));
 
     m_stages.push_back("membrane: " + io::to_string(c.law) + " FEM on " +
@@ -101,6 +106,35 @@ template <class Real>
 void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u) const
 {
     ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes());
+    if (m_slabs.n_ranks > 1) {
+        // Each rank interpolated from the cells it holds: the sum is the velocity.
+        std::vector<Vec3> host(static_cast<std::size_t>(m_membrane.n_nodes()));
+        memory::copy_to_host(host.data(), u, host.size() * sizeof(Vec3));
+        m_comm.sum(&host[0].x, 3 * host.size());
+        memory::copy_to_device(u, host.data(), host.size() * sizeof(Vec3));
+    }
+}
+
+template <class Real>
+int CapsuleStage<Real>::owner() const
+{
+    const Vec3* x = m_x.data();
+    const double mean_z =
+        reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return x[i].z; }) /
+        m_membrane.n_nodes();
+    return m_slabs.owner_of(static_cast<long>(std::floor(mean_z + 0.5)));
+}
+
+template <class Real>
+void CapsuleStage<Real>::broadcast_from(int root)
+{
+    const std::size_t n = static_cast<std::size_t>(m_membrane.n_nodes());
+    std::vector<Vec3> host(2 * n);
+    memory::copy_to_host(host.data(), m_x.data(), n * sizeof(Vec3));
+    memory::copy_to_host(host.data() + n, m_force.data(), n * sizeof(Vec3));
+    m_comm.broadcast(host.data(), host.size() * sizeof(Vec3), root);
+    memory::copy_to_device(m_x.data(), host.data(), n * sizeof(Vec3));
+    memory::copy_to_device(m_force.data(), host.data() + n, n * sizeof(Vec3));
 }
 
 template <class Real>
@@ -134,10 +168,17 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
         interpolate(x, u);
         for_each(n, [=] CAPFLOW_HD(Index i) { x[i] += u[i]; });
     }
-    if (m_scene.capsule->volume_projection)
-        m_membrane.project_volume(x);
+    // The owner (the rank holding the capsule's centre) projects the volume and computes
+    // the membrane forces; the others receive its nodes and forces.
+    const int owner_rank = m_slabs.n_ranks > 1 ? owner() : 0;
+    if (m_slabs.rank == owner_rank) {
+        if (m_scene.capsule->volume_projection)
+            m_membrane.project_volume(x);
+        m_membrane.compute_forces(x, m_force.data());
+    }
+    if (m_slabs.n_ranks > 1)
+        broadcast_from(owner_rank);
 
-    m_membrane.compute_forces(x, m_force.data());
     Real* field = fluid.force_field();
     if (m_spread_count > 0)
         ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);

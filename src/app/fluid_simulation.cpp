@@ -11,12 +11,14 @@ namespace capflow::app {
 
 namespace {
 
-lbm::LatticeShape lattice_shape(const geometry::Channel& channel)
+/// This rank's lattice: its slab plus one ghost slice on each side.
+lbm::LatticeShape lattice_shape(const geometry::Channel& channel,
+                                const parallel::SlabDecomposition& slabs)
 {
     lbm::LatticeShape shape;
     shape.nx = channel.nx;
     shape.ny = channel.ny;
-    shape.nz = channel.nz;
+    shape.nz = slabs.local_count() + 2;
     shape.periodic_x = channel.periodic_x();
     return shape;
 }
@@ -36,13 +38,17 @@ constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 } // namespace
 
 template <class Real>
-FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kernel)
-    : m_scene(scene), m_units(io::derive_units(scene)), m_channel(io::make_channel(scene, m_units)),
+FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kernel,
+                                       parallel::Communicator comm)
+    : m_comm(comm), m_scene(scene), m_units(io::derive_units(scene)),
+      m_channel(io::make_channel(scene, m_units)),
+      m_slabs(parallel::SlabDecomposition::make(m_channel.nz, m_comm.size(), m_comm.rank())),
       m_exact(analysis::ExactFlow::make(m_channel, m_units.viscosity, drive_of(m_units))),
       m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
       m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
-      m_lattice(lattice_shape(m_channel), slice_boundary(m_links),
-                generic_kernel || scene.capsule.has_value())
+      m_lattice(lattice_shape(m_channel, m_slabs), slice_boundary(m_links),
+                generic_kernel || scene.capsule.has_value()),
+      m_halo(m_comm, m_slabs, static_cast<Index>(m_channel.nx) * m_channel.ny)
 {
     const io::NumericsScene& n = scene.numerics;
     m_inputs.rates = lbm::make_collision_rates<Real>(n.collision, m_units.tau, n.trt_magic);
@@ -86,7 +92,23 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     const Real force[3] = {0, 0, static_cast<Real>(body_force_z(0))};
     lbm::initialise_equilibrium(m_lattice, uz_slice, force);
     if (m_mass_correction)
-        m_target_mass = lbm::total_density_deviation(m_lattice);
+        m_target_mass = total_mass();
+    if (m_slabs.n_ranks > 1)
+        m_stages.push_back("halo: z-slabs over " + std::to_string(m_slabs.n_ranks) +
+                           " ranks, 5 populations per face, host-staged, overlapped with the "
+                           "slab interior");
+}
+
+template <class Real>
+double FluidSimulation<Real>::total_mass() const
+{
+    // Per-slice sums added in global slice order: the same on any number of ranks.
+    const std::vector<double> local =
+        lbm::slice_density_deviation(m_lattice, 1, m_slabs.local_count());
+    double total = 0.0;
+    for (const double v : m_comm.all_gather(local))
+        total += v;
+    return total;
 }
 
 template <class Real>
@@ -102,14 +124,25 @@ template <class Real>
 void FluidSimulation<Real>::advance()
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
-    m_stream_collide(m_lattice, m_inputs);
+    const Index nl = m_slabs.local_count();
+    if (m_slabs.n_ranks == 1) {
+        m_stream_collide(m_lattice, m_inputs, 1, nl);
+        m_halo.start(m_lattice.next_populations());
+    } else {
+        // Faces first, then the interior while the faces travel.
+        m_stream_collide(m_lattice, m_inputs, 1, 1);
+        if (nl > 1)
+            m_stream_collide(m_lattice, m_inputs, nl, 1);
+        m_halo.start(m_lattice.next_populations());
+        if (nl > 2)
+            m_stream_collide(m_lattice, m_inputs, 2, nl - 2);
+    }
+    m_halo.finish(m_lattice.next_populations());
     m_lattice.swap();
     ++m_step;
-    if (m_mass_correction && m_step % mass_correction_interval == 0) {
-        const double mass = lbm::total_density_deviation(m_lattice);
+    if (m_mass_correction && m_step % mass_correction_interval == 0)
         lbm::shift_density(m_lattice,
-                           (m_target_mass - mass) / static_cast<double>(n_fluid_cells()));
-    }
+                           (m_target_mass - total_mass()) / static_cast<double>(n_fluid_cells()));
 }
 
 template <class Real>
@@ -126,7 +159,43 @@ template <class Real>
 void FluidSimulation<Real>::velocity_in_slices(int z_first, int n_z, Real* velocity) const
 {
     const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
-    lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, z_first, n_z, velocity);
+    // The part of the global range this rank holds, as runs of contiguous local slices.
+    const int nz = m_channel.nz, begin = m_slabs.local_begin(), nl = m_slabs.local_count();
+    if (n_z > nz) {
+        z_first = 0;
+        n_z = nz;
+    }
+    int run_first = -1, run_count = 0;
+    for (int g = z_first; g < z_first + n_z; ++g) {
+        const int k = ((g % nz) + nz) % nz - begin;
+        const bool held = k >= 0 && k < nl;
+        if (held && run_count > 0 && k + 1 == run_first + run_count) {
+            ++run_count;
+            continue;
+        }
+        if (run_count > 0)
+            lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, run_first, run_count,
+                                         velocity);
+        run_first = held ? k + 1 : -1;
+        run_count = held ? 1 : 0;
+    }
+    if (run_count > 0)
+        lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, run_first, run_count,
+                                     velocity);
+}
+
+template <class Real>
+std::vector<Real> FluidSimulation<Real>::slab_populations() const
+{
+    const std::vector<Real> all = m_lattice.populations_to_host();
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
+    const auto n_slice = static_cast<std::size_t>(m_channel.nx) * m_channel.ny;
+    const auto slab = n_slice * static_cast<std::size_t>(m_slabs.local_count());
+    std::vector<Real> out;
+    out.reserve(lbm::n_velocities * slab);
+    for (int q = 0; q < lbm::n_velocities; ++q)
+        out.insert(out.end(), all.begin() + q * n + n_slice, all.begin() + q * n + n_slice + slab);
+    return out;
 }
 
 template <class Real>
@@ -134,7 +203,8 @@ FlowSample FluidSimulation<Real>::sample() const
 {
     const std::vector<Real> u = velocity_to_host();
     const int nx = m_channel.nx, ny = m_channel.ny, nz = m_channel.nz;
-    const auto n = static_cast<std::size_t>(nx) * ny * nz;
+    const int nl = m_slabs.local_count();
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
     const double t = static_cast<double>(m_step);
     FlowSample s;
     s.step = m_step;
@@ -160,7 +230,7 @@ FlowSample FluidSimulation<Real>::sample() const
                 near_axis(nx, i) && near_axis(ny, j) && m_channel.shape != geometry::Shape::plates;
             const bool plates_centre =
                 m_channel.shape == geometry::Shape::plates && near_axis(ny, j);
-            for (int k = 0; k < nz; ++k) {
+            for (int k = 1; k <= nl; ++k) {
                 const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
                 const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
                 flow += uz;
@@ -174,6 +244,15 @@ FlowSample FluidSimulation<Real>::sample() const
                 }
             }
         }
+    double sums[6] = {flow, error2, exact2, centre, centre_exact, static_cast<double>(n_centre)};
+    m_comm.sum(sums, 6);
+    flow = sums[0];
+    error2 = sums[1];
+    exact2 = sums[2];
+    centre = sums[3];
+    centre_exact = sums[4];
+    n_centre = std::lround(sums[5]);
+    umax = m_comm.max(umax);
     // Flow rates over the steady exact one; over Vmax times the area where that is 0 or unknown.
     double q0 = m_exact ? m_exact->steady_flow_rate() : 0.0;
     if (q0 == 0.0)
@@ -194,8 +273,8 @@ template <class Real>
 FlowProfile FluidSimulation<Real>::profile() const
 {
     const std::vector<Real> u = velocity_to_host();
-    const int nx = m_channel.nx, ny = m_channel.ny, nz = m_channel.nz;
-    const auto n = static_cast<std::size_t>(nx) * ny * nz;
+    const int nx = m_channel.nx, ny = m_channel.ny, nl = m_slabs.local_count();
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
     const double t = static_cast<double>(m_step), H = m_channel.half_width;
     const bool tube = m_channel.shape == geometry::Shape::tube;
     const int n_bins = tube ? static_cast<int>(std::ceil(H)) : ny;
@@ -217,7 +296,7 @@ FlowProfile FluidSimulation<Real>::profile() const
                 continue; // the duct's profile is the mid-plane column(s)
             }
             const double ue = m_exact ? m_exact->velocity(x, y, t) : not_a_number;
-            for (int k = 0; k < nz; ++k) {
+            for (int k = 1; k <= nl; ++k) {
                 const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
                 coordinate[bin] += position;
                 velocity[bin] += u[2 * n + c];
@@ -225,6 +304,13 @@ FlowProfile FluidSimulation<Real>::profile() const
                 ++count[bin];
             }
         }
+    std::vector<double> counts(count.begin(), count.end());
+    m_comm.sum(coordinate.data(), coordinate.size());
+    m_comm.sum(velocity.data(), velocity.size());
+    m_comm.sum(exact.data(), exact.size());
+    m_comm.sum(counts.data(), counts.size());
+    for (int b = 0; b < n_bins; ++b)
+        count[b] = std::lround(counts[b]);
     FlowProfile p;
     p.t_star = t_star();
     for (int b = 0; b < n_bins; ++b)

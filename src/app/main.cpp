@@ -94,9 +94,6 @@ int main(int argc, char** argv)
     CLI11_PARSE(cli, argc, argv);
 
     try {
-        if (mpi.size() > 1)
-            throw capflow::Error("this version of capflow runs on one rank; the z-slab "
-                                 "decomposition across ranks is not implemented yet");
         capflow::select_device(mpi.local_rank());
         if (*run)
             return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir, std::cout);

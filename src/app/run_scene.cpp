@@ -171,20 +171,30 @@ std::string capsule_summary(const io::Scene& scene, const io::LatticeUnits& u,
 constexpr long capsule_check_interval = 16;
 
 template <class Real>
-int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
+int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& root_log)
 {
     Simulation<Real> simulation(scene);
     FluidSimulation<Real>& sim = simulation.fluid();
+    // Every rank steps; rank 0 alone writes the log and the files.
+    const bool root = sim.communicator().is_root();
+    std::ostream null_stream(nullptr);
+    std::ostream& log = root ? root_log : null_stream;
     const CapsuleStage<Real>* capsule = simulation.capsule();
     const std::vector<std::string> stages = simulation.stages();
     const io::LatticeUnits& u = sim.units();
     print_parameters(scene, u, sim.channel(), log);
     print_stages(stages, log);
 
-    std::filesystem::create_directories(out_dir);
-    std::ofstream timeseries(out_dir + "/timeseries.csv");
-    std::ofstream profiles(out_dir + "/profiles.csv");
-    if (!timeseries || !profiles)
+    std::ofstream timeseries, profiles;
+    double cannot_write = 0.0;
+    if (root) {
+        std::error_code ignored;
+        std::filesystem::create_directories(out_dir, ignored);
+        timeseries.open(out_dir + "/timeseries.csv");
+        profiles.open(out_dir + "/profiles.csv");
+        cannot_write = !timeseries || !profiles ? 1.0 : 0.0;
+    }
+    if (sim.communicator().max(cannot_write) > 0.0)
         throw Error("cannot write into the output folder '" + out_dir + "'");
     timeseries << "step,t_star,dpdz_star,flow_rate,flow_rate_exact,centreline_velocity,"
                   "centreline_velocity_exact,l2_error";
@@ -303,7 +313,9 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     const PeriodComparison cmp = compare_last_period(samples, u);
     const DeviceInfo device = query_device();
 
-    std::ofstream summary(out_dir + "/summary.json");
+    std::ofstream summary;
+    if (root)
+        summary.open(out_dir + "/summary.json");
     summary << "{\n";
     summary << "  \"scene\": " << json_string(scene.name) << ",\n";
     summary << "  \"status\": " << json_string(blew_up ? "blow-up" : "done") << ",\n";
@@ -312,6 +324,7 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& l
     summary << "  \"lattice\": [" << sim.channel().nx << ", " << sim.channel().ny << ", "
             << sim.channel().nz << "],\n";
     summary << "  \"fluid_cells\": " << sim.n_fluid_cells() << ",\n";
+    summary << "  \"ranks\": " << sim.slabs().n_ranks << ",\n";
     summary << "  \"derived\": {\"viscosity\": " << json_number(u.viscosity)
             << ", \"tau\": " << json_number(u.tau)
             << ", \"max_velocity\": " << json_number(u.max_velocity)

@@ -27,7 +27,9 @@ CAPFLOW_HD inline void for_stencil(DeltaKind kind, const LatticeGrid& g, const V
     }
     const Index n_slice = static_cast<Index>(g.nx) * g.ny;
     for (int c = 0; c < sz.count; ++c) {
-        const Index k = wrap(sz.first + c, g.nz);
+        const int k = g.local_slice(sz.first + c);
+        if (k < 0)
+            continue;
         for (int b = 0; b < sy.count; ++b) {
             const int j = sy.first + b;
             if (j < 0 || j >= g.ny)
@@ -38,7 +40,8 @@ CAPFLOW_HD inline void for_stencil(DeltaKind kind, const LatticeGrid& g, const V
                     i = wrap(i, g.nx);
                 else if (i < 0 || i >= g.nx)
                     continue;
-                visit(k * n_slice + static_cast<Index>(j) * g.nx + i, wx[a] * wy[b] * wz[c]);
+                visit(static_cast<Index>(k) * n_slice + static_cast<Index>(j) * g.nx + i,
+                      wx[a] * wy[b] * wz[c]);
             }
         }
     }
@@ -50,7 +53,7 @@ template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
                           const Vec3* x, Vec3* u, Index n_nodes)
 {
-    const Index n = static_cast<Index>(grid.nx) * grid.ny * grid.nz;
+    const Index n = grid.n_cells();
     for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
         Vec3 sum;
         for_stencil(kind, grid, x[node], [&](Index cell, double w) {
@@ -66,7 +69,7 @@ template <class Real>
 void spread_forces(DeltaKind kind, const LatticeGrid& grid, const Vec3* x, const Vec3* force,
                    Index n_nodes, Real* force_field)
 {
-    const Index n = static_cast<Index>(grid.nx) * grid.ny * grid.nz;
+    const Index n = grid.n_cells();
     for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
         const Vec3 f = force[node];
         for_stencil(kind, grid, x[node], [&](Index cell, double w) {
@@ -81,15 +84,16 @@ template <class Real>
 void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
 {
     const Index n_slice = static_cast<Index>(grid.nx) * grid.ny;
-    const Index n = n_slice * grid.nz;
-    const int nz = grid.nz;
-    if (n_z >= nz) {
+    const Index n = grid.n_cells();
+    if (n_z > grid.nz) {
         z_first = 0;
-        n_z = nz;
+        n_z = grid.nz;
     }
     for_each(n_slice * n_z, [=] CAPFLOW_HD(Index i) {
-        const Index k = wrap(z_first + static_cast<int>(i / n_slice), nz);
-        const Index cell = k * n_slice + i % n_slice;
+        const int k = grid.local_slice(z_first + static_cast<int>(i / n_slice));
+        if (k < 0)
+            return;
+        const Index cell = static_cast<Index>(k) * n_slice + i % n_slice;
         field[cell] = field[n + cell] = field[2 * n + cell] = Real(0);
     });
 }

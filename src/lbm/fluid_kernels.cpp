@@ -128,13 +128,16 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
 }
 
 template <class Real>
-double total_density_deviation(const Lattice<Real>& lattice)
+std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index first_slice,
+                                            Index n_slices)
 {
     const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
-    return reduce(lattice.n_cells(), 0.0, [=] CAPFLOW_HD(Index cell) {
-        if (v.kind[cell % v.shape.n_slice()] == 0)
+    const Index n_slice = v.shape.n_slice();
+    return segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_HD(Index slice, Index node) {
+        if (v.kind[node] == 0)
             return 0.0;
+        const Index cell = (first_slice + slice) * n_slice + node;
         double sum = 0.0;
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
@@ -166,7 +169,8 @@ void shift_density(Lattice<Real>& lattice, double delta)
                                                 int, int, Real*);                                  \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
-    template double total_density_deviation<Real>(const Lattice<Real>&);                           \
+    template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index,        \
+                                                               Index);                             \
     template void shift_density<Real>(Lattice<Real>&, double);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)

@@ -10,7 +10,8 @@
 namespace capflow::lbm::detail {
 
 template <class Real, class Collision, class WallRule, ForceField field>
-void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in)
+void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
+                           Index n_slices)
 {
     StreamCollideCell<Real, Collision, WallRule, field> cell{
         lattice.populations(),
@@ -21,7 +22,9 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in)
         in.body_force[1],
         in.body_force[2],
         field == ForceField::per_cell ? lattice.force_field() : nullptr};
-    for_each(lattice.n_cells(), cell);
+    const Index first_cell = first_slice * lattice.shape().n_slice();
+    for_each(n_slices * lattice.shape().n_slice(),
+             [=] CAPFLOW_HD(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision>

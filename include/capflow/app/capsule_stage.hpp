@@ -31,7 +31,7 @@ struct CapsuleSample {
 template <class Real>
 class CapsuleStage {
 public:
-    CapsuleStage(const io::Scene& scene, const FluidSimulation<Real>& fluid);
+    CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& fluid);
 
     /// The coupling part of one step; call before fluid.advance().
     void advance(FluidSimulation<Real>& fluid);
@@ -41,17 +41,25 @@ public:
     /// Largest |x| of any node coordinate or force (NaN if any is NaN): blow-up watch.
     double largest_value() const;
 
+    /// Rank whose slab holds the capsule's mean z (every rank computes the same): it
+    /// owns the membrane computation.
+    int owner() const;
     const std::vector<std::string>& stages() const { return m_stages; }
     const membrane::Membrane& membrane() const { return m_membrane; }
     std::vector<Vec3> positions() const { return m_x.to_host(); }
 
 private:
+    /// Node positions and forces from `root` to every rank.
+    void broadcast_from(int root);
+    /// Velocity at the nodes x: this rank's cells, summed over the ranks.
     void interpolate(const Vec3* x, Vec3* u) const;
 
     io::Scene m_scene;
     io::LatticeUnits m_units;
     geometry::Channel m_channel;
     ibm::LatticeGrid m_grid;
+    parallel::Communicator& m_comm;
+    parallel::SlabDecomposition m_slabs;
     ibm::DeltaKind m_delta;
     bool m_rk4;
     membrane::Membrane m_membrane;

@@ -10,6 +10,9 @@
 #include "capflow/io/scene.hpp"
 #include "capflow/io/units.hpp"
 #include "capflow/lbm/fluid_kernels.hpp"
+#include "capflow/parallel/communicator.hpp"
+#include "capflow/parallel/decomposition.hpp"
+#include "capflow/parallel/halo_exchange.hpp"
 
 #include <optional>
 #include <string>
@@ -45,7 +48,12 @@ template <class Real>
 class FluidSimulation {
 public:
     /// generic_kernel = true runs the kernel that carries every option (for the cost check).
-    explicit FluidSimulation(const io::Scene& scene, bool generic_kernel = false);
+    /// The channel is split along z over the ranks of `comm` (one slab each).
+    explicit FluidSimulation(const io::Scene& scene, bool generic_kernel = false,
+                             parallel::Communicator comm = parallel::Communicator::world());
+
+    FluidSimulation(const FluidSimulation&) = delete;
+    FluidSimulation(FluidSimulation&&) = delete; // the halo exchange refers to m_comm
 
     void advance();
     long step() const { return m_step; }
@@ -57,6 +65,11 @@ public:
     const io::LatticeUnits& units() const { return m_units; }
     const geometry::Channel& channel() const { return m_channel; }
     const std::optional<analysis::ExactFlow>& exact() const { return m_exact; }
+    const parallel::SlabDecomposition& slabs() const { return m_slabs; }
+    parallel::Communicator& communicator() { return m_comm; }
+    const parallel::Communicator& communicator() const { return m_comm; }
+    /// Bytes of populations this rank sends per step (halo).
+    double halo_bytes() const { return m_slabs.n_ranks > 1 ? m_halo.bytes_sent() : 0.0; }
     /// Fluid cells of the whole lattice (the MLUPS denominator).
     long n_fluid_cells() const { return m_n_fluid_slice * m_channel.nz; }
     long n_boundary_cells() const { return m_n_boundary_slice * m_channel.nz; }
@@ -65,10 +78,13 @@ public:
     const std::vector<std::string>& stages() const { return m_stages; }
     /// Steps between two mass corrections (wall rules that do not conserve mass).
     static constexpr long mass_correction_interval = 64;
-    /// u (SoA x, y, z) of every cell at the current time, on the host.
+    /// u (SoA x, y, z) of every local cell (ghost slices included) at the current time.
     std::vector<Real> velocity_to_host() const;
-    /// u of the cells in slices z_first .. z_first + n_z - 1 (mod nz) into a backend
-    /// array of 3 n_cells (the immersed boundary's interpolation source).
+    /// The post-collision populations of this rank's slab, without ghosts (checks).
+    std::vector<Real> slab_populations() const;
+    /// u of the cells in global slices z_first .. z_first + n_z - 1 (mod nz) that this
+    /// rank holds, into a backend array of 3 local cells (ghosts included) in the local
+    /// layout (the immersed boundary's interpolation source).
     void velocity_in_slices(int z_first, int n_z, Real* velocity) const;
     /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
     Real* force_field() { return m_lattice.force_field(); }
@@ -76,13 +92,18 @@ public:
     double body_force_z(long step) const;
 
 private:
+    double total_mass() const;
+
+    parallel::Communicator m_comm;
     io::Scene m_scene;
     io::LatticeUnits m_units;
     geometry::Channel m_channel;
+    parallel::SlabDecomposition m_slabs;
     std::optional<analysis::ExactFlow> m_exact;
     geometry::WallLinks m_links;
     long m_n_fluid_slice = 0, m_n_boundary_slice = 0, m_n_links_slice = 0;
     lbm::Lattice<Real> m_lattice;
+    parallel::HaloExchange<Real> m_halo;
     lbm::StepInputs<Real> m_inputs;
     lbm::StreamCollideFn<Real> m_stream_collide;
     std::vector<std::string> m_stages;

@@ -60,7 +60,42 @@ __global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity,
         partial[blockIdx.x] = shared[0];
 }
 
+template <class T, class F>
+__global__ void __launch_bounds__(block_size)
+    segmented_reduce_kernel(Index segment_length, T identity, F f, T* out)
+{
+    __shared__ alignas(T) unsigned char storage[block_size * sizeof(T)];
+    T* shared = reinterpret_cast<T*>(storage);
+    const Index segment = blockIdx.x;
+    T sum = identity;
+    for (Index i = threadIdx.x; i < segment_length; i += block_size)
+        sum = sum + f(segment, i);
+    shared[threadIdx.x] = sum;
+    __syncthreads();
+    for (int stride = block_size / 2; stride > 0; stride /= 2) {
+        if (static_cast<int>(threadIdx.x) < stride)
+            shared[threadIdx.x] = shared[threadIdx.x] + shared[threadIdx.x + stride];
+        __syncthreads();
+    }
+    if (threadIdx.x == 0)
+        out[segment] = shared[0];
+}
+
 } // namespace detail
+
+/// One sum per segment, f(segment, i) for i < segment_length, in an order that depends
+/// only on segment_length: a segment's sum is the same whichever others are computed.
+template <class T, class F>
+std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identity, F f)
+{
+    if (n_segments <= 0)
+        return {};
+    DeviceBuffer<T> out(static_cast<std::size_t>(n_segments));
+    detail::segmented_reduce_kernel<<<static_cast<unsigned>(n_segments), detail::block_size>>>(
+        segment_length, identity, f, out.data());
+    CAPFLOW_CHECK_LAUNCH();
+    return out.to_host();
+}
 
 template <class F>
 void for_each(Index n, F f)
@@ -99,6 +134,21 @@ void for_each(Index n, F f)
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         f(i);
+}
+
+template <class T, class F>
+std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identity, F f)
+{
+    // Each segment summed in index order by one thread: independent of the thread count.
+    std::vector<T> out(static_cast<std::size_t>(n_segments > 0 ? n_segments : 0), identity);
+#pragma omp parallel for schedule(static)
+    for (Index s = 0; s < n_segments; ++s) {
+        T sum = identity;
+        for (Index i = 0; i < segment_length; ++i)
+            sum = sum + f(s, i);
+        out[static_cast<std::size_t>(s)] = sum;
+    }
+    return out;
 }
 
 template <class T, class F>

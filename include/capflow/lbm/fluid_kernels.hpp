@@ -8,6 +8,7 @@
 #include "capflow/lbm/lattice.hpp"
 
 #include <string>
+#include <vector>
 
 namespace capflow::lbm {
 
@@ -19,9 +20,12 @@ struct StepInputs {
     Real body_force[3] = {0, 0, 0};
 };
 
-/// One fused step: reads populations(), writes next_populations(); the caller swaps.
+/// One fused step over the slices first_slice .. first_slice + n_slices - 1: reads
+/// populations(), writes next_populations(); the caller swaps. Splitting the slices
+/// lets a rank compute its faces first and its interior while the halo travels.
 template <class Real>
-using StreamCollideFn = void (*)(Lattice<Real>&, const StepInputs<Real>&);
+using StreamCollideFn = void (*)(Lattice<Real>&, const StepInputs<Real>&, Index first_slice,
+                                 Index n_slices);
 
 /// The specialised kernel for the scene's choices; generic = true returns the single
 /// kernel that decides collision, wall rule and force field per cell at run time.
@@ -54,9 +58,13 @@ template <class Real>
 void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
                             const Real* body_force);
 
-/// Sum of rho - 1 over the fluid cells (the stored post-collision populations).
+/// Sum of rho - 1 over the fluid cells of each slice first_slice .. + n_slices - 1 (the
+/// stored post-collision populations). A slice's sum is computed in an order that does
+/// not depend on the other slices, so the total over the channel, added slice by slice
+/// in global order, is the same bitwise on any number of ranks.
 template <class Real>
-double total_density_deviation(const Lattice<Real>& lattice);
+std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index first_slice,
+                                            Index n_slices);
 
 /// Adds delta to rho in every fluid cell at rest velocity change zero (g_q += w_q delta).
 /// Used to hold the total mass fixed where the wall rule does not conserve it: the

@@ -1,0 +1,53 @@
+#pragma once
+/// The ranks of a run: a thin layer over MPI_COMM_WORLD that the physics layers call
+/// for reductions and exchanges. Without MPI (or on one rank) every call is local, so
+/// the same code serves 1 and N ranks. Host buffers only: the GPU machine's Open MPI
+/// is not CUDA-aware, so device data is staged through the host by the callers.
+
+#include <cstddef>
+#include <vector>
+
+namespace capflow::parallel {
+
+class Communicator {
+public:
+    /// MPI_COMM_WORLD when MPI is initialised; otherwise a single rank.
+    static Communicator world();
+    /// This rank alone, even inside an MPI run (reference runs in tests).
+    static Communicator self() { return Communicator{}; }
+
+    int rank() const { return m_rank; }
+    int size() const { return m_size; }
+    bool is_root() const { return m_rank == 0; }
+
+    /// In-place element-wise sums and maxima over all ranks.
+    void sum(double* values, std::size_t n) const;
+    void max(double* values, std::size_t n) const;
+    double sum(double value) const
+    {
+        sum(&value, 1);
+        return value;
+    }
+    double max(double value) const
+    {
+        max(&value, 1);
+        return value;
+    }
+    long sum(long value) const;
+    /// Every rank's `local` values, concatenated in rank order, on every rank.
+    std::vector<double> all_gather(const std::vector<double>& local) const;
+    /// Broadcast n bytes from `root`.
+    void broadcast(void* data, std::size_t bytes, int root) const;
+    /// Posts a non-blocking send and receive (tags distinguish the two z-directions);
+    /// wait() completes every posted request.
+    void post_send(const void* data, std::size_t bytes, int to, int tag);
+    void post_receive(void* data, std::size_t bytes, int from, int tag);
+    void wait();
+    void barrier() const;
+
+private:
+    int m_rank = 0, m_size = 1;
+    std::vector<long long> m_requests; ///< MPI_Request handles, opaque here
+};
+
+} // namespace capflow::parallel

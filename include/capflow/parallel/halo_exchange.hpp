@@ -1,0 +1,43 @@
+#pragma once
+/// Exchange of the populations that cross the z-faces of a rank's slab (the five
+/// D3Q19 velocities with c_z = +1 through the upper face, the five with c_z = -1
+/// through the lower one) into the neighbours' ghost slices; with one rank the slab is
+/// its own neighbour across the periodic ends. Split into start (pack, stage to the
+/// host, post the messages) and finish (wait, unpack), so the interior of the slab can
+/// be computed while the faces travel.
+///
+/// Local layout: slice 0 and slice nl + 1 are ghosts, 1 .. nl the slab.
+
+#include "capflow/core/config.hpp"
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/parallel/communicator.hpp"
+#include "capflow/parallel/decomposition.hpp"
+
+#include <vector>
+
+namespace capflow::parallel {
+
+using capflow::Index;
+
+template <class Real>
+class HaloExchange {
+public:
+    HaloExchange(Communicator& comm, const SlabDecomposition& slabs, Index n_slice);
+
+    void start(const Real* f);
+    void finish(Real* f);
+    /// Bytes this rank sends per exchange (both faces).
+    double bytes_sent() const { return 2.0 * static_cast<double>(m_face) * sizeof(Real); }
+
+private:
+    Communicator& m_comm;
+    SlabDecomposition m_slabs;
+    Index m_n_slice, m_face, m_n_cells;
+    DeviceBuffer<Real> m_send_up, m_send_down, m_from_below, m_from_above;
+    std::vector<Real> m_host_send_up, m_host_send_down, m_host_from_below, m_host_from_above;
+};
+
+extern template class HaloExchange<float>;
+extern template class HaloExchange<double>;
+
+} // namespace capflow::parallel

@@ -1,0 +1,104 @@
+#include "capflow/parallel/halo_exchange.hpp"
+
+#include "capflow/core/launch.hpp"
+#include "capflow/lbm/d3q19.hpp"
+
+namespace capflow::parallel {
+
+namespace {
+
+constexpr int tag_up = 11;   ///< a message that moves to the upper neighbour
+constexpr int tag_down = 12; ///< and to the lower one
+
+/// The velocities with c_z = dz, in ascending order (5 of them for D3Q19).
+struct FaceVelocities {
+    int q[5];
+};
+
+FaceVelocities face_velocities(int dz)
+{
+    FaceVelocities v{};
+    int k = 0;
+    for (int q = 0; q < lbm::n_velocities; ++q)
+        if (lbm::cz(q) == dz)
+            v.q[k++] = q;
+    return v;
+}
+
+/// out[j * n_slice + s] = f[q_j * n + slice * n_slice + s] (or the reverse when unpacking).
+template <class Real>
+void pack(const Real* f, Index n, Index n_slice, Index slice, FaceVelocities v, Real* out)
+{
+    for_each(5 * n_slice, [=] CAPFLOW_HD(Index i) {
+        const Index j = i / n_slice, s = i % n_slice;
+        out[i] = f[v.q[j] * n + slice * n_slice + s];
+    });
+}
+
+template <class Real>
+void unpack(const Real* in, Index n, Index n_slice, Index slice, FaceVelocities v, Real* f)
+{
+    for_each(5 * n_slice, [=] CAPFLOW_HD(Index i) {
+        const Index j = i / n_slice, s = i % n_slice;
+        f[v.q[j] * n + slice * n_slice + s] = in[i];
+    });
+}
+
+} // namespace
+
+template <class Real>
+HaloExchange<Real>::HaloExchange(Communicator& comm, const SlabDecomposition& slabs, Index n_slice)
+    : m_comm(comm), m_slabs(slabs), m_n_slice(n_slice), m_face(5 * n_slice),
+      m_n_cells(n_slice * (slabs.local_count() + 2))
+{
+    const auto face = static_cast<std::size_t>(m_face);
+    m_send_up = DeviceBuffer<Real>(face);
+    m_send_down = DeviceBuffer<Real>(face);
+    if (m_slabs.n_ranks > 1) {
+        m_from_below = DeviceBuffer<Real>(face);
+        m_from_above = DeviceBuffer<Real>(face);
+        m_host_send_up.resize(face);
+        m_host_send_down.resize(face);
+        m_host_from_below.resize(face);
+        m_host_from_above.resize(face);
+    }
+}
+
+template <class Real>
+void HaloExchange<Real>::start(const Real* f)
+{
+    const Index nl = m_slabs.local_count();
+    pack(f, m_n_cells, m_n_slice, nl, face_velocities(+1), m_send_up.data());
+    pack(f, m_n_cells, m_n_slice, 1, face_velocities(-1), m_send_down.data());
+    if (m_slabs.n_ranks == 1)
+        return;
+    const std::size_t bytes = static_cast<std::size_t>(m_face) * sizeof(Real);
+    m_comm.post_receive(m_host_from_below.data(), bytes, m_slabs.lower(), tag_up);
+    m_comm.post_receive(m_host_from_above.data(), bytes, m_slabs.upper(), tag_down);
+    m_send_up.copy_to_host(m_host_send_up);
+    m_send_down.copy_to_host(m_host_send_down);
+    m_comm.post_send(m_host_send_up.data(), bytes, m_slabs.upper(), tag_up);
+    m_comm.post_send(m_host_send_down.data(), bytes, m_slabs.lower(), tag_down);
+}
+
+template <class Real>
+void HaloExchange<Real>::finish(Real* f)
+{
+    const Index nl = m_slabs.local_count();
+    if (m_slabs.n_ranks == 1) {
+        // Periodic ends of a single slab: its own faces fill its ghosts.
+        unpack(m_send_up.data(), m_n_cells, m_n_slice, 0, face_velocities(+1), f);
+        unpack(m_send_down.data(), m_n_cells, m_n_slice, nl + 1, face_velocities(-1), f);
+        return;
+    }
+    m_comm.wait();
+    m_from_below.copy_from_host(m_host_from_below);
+    m_from_above.copy_from_host(m_host_from_above);
+    unpack(m_from_below.data(), m_n_cells, m_n_slice, 0, face_velocities(+1), f);
+    unpack(m_from_above.data(), m_n_cells, m_n_slice, nl + 1, face_velocities(-1), f);
+}
+
+template class HaloExchange<float>;
+template class HaloExchange<double>;
+
+} // namespace capflow::parallel

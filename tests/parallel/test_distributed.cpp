@@ -1,0 +1,109 @@
+// The channel split over ranks gives the run of one rank: the fluid bitwise, the capsule
+// to the round-off of re-associated interpolation sums. Each rank also runs the whole
+// channel alone (Communicator::self) as the reference.
+#include "capflow/app/simulation.hpp"
+#include "capflow/io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace capflow::app {
+namespace {
+
+TEST(Distributed, WomersleyFieldsEqualTheSingleRankRunBitwise)
+{
+    // alpha = 3, Bouzidi walls (mass correction every 64 steps, summed per slice in
+    // global order), 7 slices along z: uneven slabs on 2 and 3 ranks.
+    const io::Scene scene = io::parse_scene(R"(
+[channel]
+radius_over_a0 = 1.0
+length_over_a0 = 0.4375
+cells_per_a0 = 16
+wall = "bouzidi"
+[flow]
+Re = 10.0
+pulsation_frequency = 1.14592
+pulsation_amplitude = 2.0
+[run]
+t_star_end = 1.0
+)",
+                                            "womersley.toml");
+    FluidSimulation<double> distributed(scene);
+    FluidSimulation<double> alone(scene, false, parallel::Communicator::self());
+    for (int s = 0; s < 300; ++s) {
+        distributed.advance();
+        alone.advance();
+    }
+    const std::vector<double> mine = distributed.slab_populations();
+    const std::vector<double> all = alone.slab_populations();
+    const auto n_slice = static_cast<std::size_t>(alone.channel().nx) * alone.channel().ny;
+    const auto nl = static_cast<std::size_t>(distributed.slabs().local_count());
+    const auto begin = static_cast<std::size_t>(distributed.slabs().local_begin());
+    const auto nz = static_cast<std::size_t>(alone.channel().nz);
+    std::size_t differing = 0;
+    for (std::size_t q = 0; q < 19; ++q)
+        for (std::size_t c = 0; c < nl * n_slice; ++c)
+            differing += mine[q * nl * n_slice + c] != all[q * nz * n_slice + begin * n_slice + c];
+    EXPECT_EQ(differing, 0u) << "populations differing from the single-rank run";
+    // The reduced samples agree to their summation round-off.
+    const FlowSample a = distributed.sample(), b = alone.sample();
+    EXPECT_NEAR(a.flow_rate, b.flow_rate, 1e-13 * std::abs(b.flow_rate));
+    EXPECT_NEAR(a.l2_error, b.l2_error, 1e-12 * b.l2_error);
+}
+
+TEST(Distributed, CapsuleCrossingRanksAndThePeriodicEndFollowsTheSingleRankRun)
+{
+    // A capsule released near the periodic end (z0 = 0.85 L) travels ~18 cells in 400
+    // steps: through the end and, on 3 ranks, across a slab boundary, so its owner
+    // changes. Its nodes' velocities are sums over the ranks' cells, re-associated
+    // against the single-rank sum: ~1e-16 relative per step, not amplified over 400
+    // steps of a stable capsule, so 1e-9 relative bounds the observables with room.
+    const io::Scene scene = io::parse_scene(R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 10.0
+cells_per_a0 = 4
+[flow]
+Re = 10.0
+[capsule]
+Ca = 0.2
+bending_modulus = 7.8e-3
+initial_radial_position = 0.3
+initial_axial_position = 0.85
+mesh_level = 3
+[run]
+t_star_end = 1.0
+)",
+                                            "capsule.toml");
+    Simulation<double> distributed(scene);
+    ASSERT_EQ(distributed.fluid().slabs().n_ranks, parallel::Communicator::world().size());
+    // The single-rank reference: a Simulation on Communicator::self().
+    io::Scene reference = scene;
+    FluidSimulation<double> alone_fluid(reference, false, parallel::Communicator::self());
+    CapsuleStage<double> alone_capsule(reference, alone_fluid);
+    std::vector<int> owners;
+    for (int s = 1; s <= 400; ++s) {
+        distributed.advance();
+        alone_capsule.advance(alone_fluid);
+        alone_fluid.advance();
+        if (s % 50 == 0) {
+            const CapsuleSample a = distributed.capsule()->sample();
+            const CapsuleSample b = alone_capsule.sample();
+            EXPECT_NEAR(a.r_over_R, b.r_over_R, 1e-9 * b.r_over_R) << "step " << s;
+            EXPECT_NEAR(a.z_over_D, b.z_over_D, 1e-9 * b.z_over_D) << "step " << s;
+            EXPECT_NEAR(a.d12, b.d12, 1e-9 * b.d12) << "step " << s;
+            EXPECT_NEAR(a.t_iso_mean, b.t_iso_mean, 1e-9 * std::abs(b.t_iso_mean)) << "step " << s;
+            owners.push_back(distributed.capsule()->owner());
+        }
+    }
+    // The capsule went through the periodic end (z unwrapped beyond L = 40 cells).
+    EXPECT_GT(alone_capsule.sample().z_over_D * 20.0, 40.0);
+    if (parallel::Communicator::world().size() > 1) {
+        EXPECT_NE(owners.front(), owners.back()) << "ownership never moved";
+    }
+}
+
+} // namespace
+} // namespace capflow::app
