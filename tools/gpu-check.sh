@@ -20,6 +20,7 @@ extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include")
 py=python3
 [[ -x /usr/bin/python3 ]] && py=/usr/bin/python3
 
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 step() { echo; echo "=== $* ($(date +%T))"; }
 summary=()
 record() { summary+=("$(printf '%-44s %s' "$1" "$2")"); }
@@ -74,6 +75,17 @@ for prec in fp32 fp64; do
     --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
 done
 
+step "two ranks on the one GPU: Womersley against one rank, and the halo cost"
+sed 's/^length_over_a0 = .*/length_over_a0 = 0.4375/' inputs/validation/womersley_tube.toml > "$out/womersley7.toml"
+build/gpu/src/capflow run "$out/womersley7.toml" --out "$out/wom7-1" > /dev/null
+mpirun -n 2 build/gpu/src/capflow run "$out/womersley7.toml" --out "$out/wom7-2" > /dev/null
+$py tools/compare_runs.py "$out/wom7-1" "$out/wom7-2" --tol 1e-12 > "$out/compare-ranks.txt" || true
+record "GPU 1 vs 2 ranks Womersley (fp64)" "$(tail -1 "$out/compare-ranks.txt")"
+for ranks in 1 2; do
+  mpirun -n $ranks build/gpu/src/capflow bench --scene "$out/fig5_fp32.toml" --steps 200 --repeats 7 \
+    --warmup 50 --json "$out/bench-ranks.jsonl" | tee -a "$out/bench-ranks.txt"
+done
+
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
@@ -98,3 +110,4 @@ step "summary"
 printf '%s\n' "${summary[@]}"
 grep -E "^(specialised|generic)" "$out/bench.txt" || true
 cat "$out/bench-capsule.txt" || true
+cat "$out/bench-ranks.txt" || true

@@ -110,30 +110,42 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                        std::ostream* json)
 {
     Simulation<Real> sim(scene);
+    parallel::Communicator& comm = sim.fluid().communicator();
+    // Timings are the slowest rank's (a step ends when every rank's does).
+    const auto slowest = [&](double t) { return comm.max(t); };
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
-    const double step = median_per_step(o, [&] { sim.advance(); });
-    const double fluid = median_per_step(o, [&] { sim.fluid().advance(); });
+    const double step = slowest(median_per_step(o, [&] { sim.advance(); }));
+    const double fluid = slowest(median_per_step(o, [&] { sim.fluid().advance(); }));
     const double capsule =
-        sim.capsule() ? median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }) : 0.0;
+        sim.capsule()
+            ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
+            : 0.0;
+    const double halo = slowest(median_per_step(o, [&] { sim.fluid().exchange_halo(); }));
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
-    fmt::print(out, "scene {} ({}): {} fluid cells{}\n", scene.name,
-               io::to_string(scene.numerics.precision), sim.fluid().n_fluid_cells(),
+    std::ostream null_stream(nullptr);
+    std::ostream& shown = comm.is_root() ? out : null_stream;
+    fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}\n", scene.name,
+               io::to_string(scene.numerics.precision), comm.size(), sim.fluid().n_fluid_cells(),
                sim.capsule() ? fmt::format(", capsule of {} triangles",
                                            sim.capsule()->membrane().n_triangles())
                              : "");
-    fmt::print(out, "{:<28} {:>12}\n", "stage", "ms per step");
-    fmt::print(out, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
-    fmt::print(out, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
+    fmt::print(shown, "{:<28} {:>12}\n", "stage", "ms per step");
+    fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
+    fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
     if (sim.capsule())
-        fmt::print(out, "{:<28} {:>12.4f}   (full step / fluid = {:.3f})\n", "capsule stages",
+        fmt::print(shown, "{:<28} {:>12.4f}   (full step / fluid = {:.3f})\n", "capsule stages",
                    1e3 * capsule, step / fluid);
-    if (json)
+    fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
+               "halo exchange alone", 1e3 * halo, sim.fluid().halo_bytes());
+    if (json && comm.is_root())
         *json << fmt::format("{{\"scene\": \"{}\", \"precision\": \"{}\", \"fluid_cells\": {}, "
-                             "\"step_s\": {:.6e}, \"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, "
+                             "\"ranks\": {}, \"step_s\": {:.6e}, \"fluid_s\": {:.6e}, "
+                             "\"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, \"halo_bytes\": {:.0f}, "
                              "\"mlups\": {:.2f}}}\n",
                              scene.name, io::to_string(scene.numerics.precision),
-                             sim.fluid().n_fluid_cells(), step, fluid, capsule, mlups);
+                             sim.fluid().n_fluid_cells(), comm.size(), step, fluid, capsule, halo,
+                             sim.fluid().halo_bytes(), mlups);
     return exit_done;
 }
 
@@ -146,7 +158,8 @@ int bench(const BenchOptions& o, std::ostream& out)
         std::ofstream json;
         if (!o.json.empty())
             json.open(o.json, std::ios::app);
-        fmt::print(out, "device: {} ({})\n", query_device().name, query_device().backend);
+        if (parallel::Communicator::world().is_root())
+            fmt::print(out, "device: {} ({})\n", query_device().name, query_device().backend);
         return scene.numerics.precision == io::Precision::fp32
                    ? bench_scene_stages<float>(o, scene, out, json ? &json : nullptr)
                    : bench_scene_stages<double>(o, scene, out, json ? &json : nullptr);

@@ -146,6 +146,13 @@ void FluidSimulation<Real>::advance()
 }
 
 template <class Real>
+void FluidSimulation<Real>::exchange_halo()
+{
+    m_halo.start(m_lattice.populations());
+    m_halo.finish(m_lattice.populations());
+}
+
+template <class Real>
 std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
 {
     const auto n = static_cast<std::size_t>(m_lattice.n_cells());

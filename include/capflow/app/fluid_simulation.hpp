@@ -56,6 +56,9 @@ public:
     FluidSimulation(FluidSimulation&&) = delete; // the halo exchange refers to m_comm
 
     void advance();
+    /// The halo exchange alone (start and finish) on the current populations: refreshes
+    /// the ghosts with what they already hold; for timing the exchange.
+    void exchange_halo();
     long step() const { return m_step; }
     double t_star() const { return m_step / m_units.steps_per_t_star; }
 
