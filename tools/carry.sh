@@ -5,4 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p .carry/include
 cp -r /usr/include/toml++ .carry/include/
+# CPU references for tools/gpu-check.sh (fp64 runs of the same scenes on this machine).
+capflow=${CAPFLOW:-build/cpu/src/capflow}
+mkdir -p .carry/reference
+"$capflow" run inputs/validation/womersley_tube.toml --out .carry/reference/womersley-cpu > /dev/null
+sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_every = 1.0/' inputs/capsule_demo.toml > .carry/reference/capsule_short.toml
+"$capflow" run .carry/reference/capsule_short.toml --out .carry/reference/capsule-cpu > /dev/null
 echo "carried: $(du -sh .carry | cut -f1) in .carry"

@@ -5,7 +5,8 @@
 # (docs/accuracy-cost.md). Prints a short table at the end; everything lands in $OUT.
 #
 # Usage (repository root): tools/gpu-check.sh [quick]
-# Headers the machine lacks (toml++) are looked for in .carry/include (tools/carry.sh).
+# Headers the machine lacks (toml++) are looked for in .carry/include, and the CPU runs
+# the GPU runs are compared with in .carry/reference (both made by tools/carry.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out/gpu-check}
@@ -28,44 +29,30 @@ record() { summary+=("$(printf '%-44s %s' "$1" "$2")"); }
 step "device"
 nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --format=csv | tee "$out/device.txt"
 
-step "configure and build (CUDA sm_90, warnings as errors; CPU OpenMP)"
+step "configure and build (CUDA sm_90, warnings as errors)"
 cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
   -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" > "$out/configure-gpu.log"
-cmake -S . -B build/host "${generator[@]}" -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" \
-  > "$out/configure-host.log"
 cmake --build build/gpu -j "$jobs" > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
-cmake --build build/host -j "$jobs" > "$out/build-host.log" 2>&1 || { tail -40 "$out/build-host.log"; exit 1; }
 build/gpu/src/capflow info | tee "$out/info.txt"
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 record "commit" "$commit"
 
-step "test suite on the GPU"
-if (cd build/gpu && ctest -j 4 --output-on-failure > "$out/ctest-gpu.log" 2>&1); then
-  record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
-else
-  record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
-  grep -E "Failed|FAILED|\*\*\*" "$out/ctest-gpu.log" | head -20
-fi
-
 step "CPU and GPU runs of the Womersley scene (fp64)"
-build/host/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-cpu" > /dev/null
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
   | tee "$out/womersley-gpu.log" | tail -2
 # 4480 steps of round-off: the CPU and GPU sums differ in order (reductions) and FMA
 # contraction, each ~1e-16 relative per step; 1e-10 bounds their growth.
-if $py tools/compare_runs.py "$out/womersley-cpu" "$out/womersley-gpu" --tol 1e-10 > "$out/compare.txt"; then
+if $py tools/compare_runs.py .carry/reference/womersley-cpu "$out/womersley-gpu" --tol 1e-10 > "$out/compare.txt"; then
   record "CPU vs GPU Womersley (fp64)" "$(tail -1 "$out/compare.txt")"
 else
   record "CPU vs GPU Womersley (fp64)" "$(tail -1 "$out/compare.txt")"
 fi
 
 step "CPU and GPU runs of a capsule scene (fp64)"
-sed 's/^t_star_end = .*/t_star_end = 2.0/' inputs/capsule_demo.toml > "$out/capsule_short.toml"
-build/host/src/capflow run "$out/capsule_short.toml" --out "$out/capsule-cpu" > /dev/null
-build/gpu/src/capflow run "$out/capsule_short.toml" --out "$out/capsule-gpu" | tail -2
+build/gpu/src/capflow run .carry/reference/capsule_short.toml --out "$out/capsule-gpu" | tail -2
 # Spreading adds with atomics in a different order on each backend: round-off
 # differences, amplified by nothing stiff over 1600 steps; 1e-8 bounds them.
-$py tools/compare_runs.py "$out/capsule-cpu" "$out/capsule-gpu" --tol 1e-8 > "$out/compare-capsule.txt" || true
+$py tools/compare_runs.py .carry/reference/capsule-cpu "$out/capsule-gpu" --tol 1e-8 > "$out/compare-capsule.txt" || true
 record "CPU vs GPU capsule (fp64)" "$(tail -1 "$out/compare-capsule.txt")"
 
 step "capsule stage cost on the paper's lattice (80 x 80 x 320, 5120 triangles)"
@@ -97,13 +84,21 @@ rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
-build/host/src/capflow bench --diameter 80 --length 320 --collision trt --wall bouzidi --kernel specialised \
-  --precision both --steps 10 --repeats 3 --warmup 2 --json "$out/bench-host.jsonl" | tee -a "$out/bench.txt"
+
+step "test suite on the GPU"
+if (cd build/gpu && ctest -j 4 --output-on-failure > "$out/ctest-gpu.log" 2>&1); then
+  record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
+else
+  record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
+  grep -E "Failed|FAILED|\*\*\*" "$out/ctest-gpu.log" | head -20
+fi
 
 if [[ "$mode" != quick ]]; then
   step "accuracy-cost study"
   $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy" | tail -40
   record "accuracy-cost study" "$out/accuracy/accuracy_cost.md"
+  step "capsule accuracy-cost study"
+  $py tools/capsule_accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/capsule-accuracy"
 fi
 
 step "summary"
