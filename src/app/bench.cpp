@@ -112,15 +112,16 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     Simulation<Real> sim(scene);
     parallel::Communicator& comm = sim.fluid().communicator();
     // Timings are the slowest rank's (a step ends when every rank's does).
-    const auto slowest = [&](double t) { return comm.max(t); };
+    const auto slowest = [&](double t) {
+        return comm.max(t);
+    };
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
     const double step = slowest(median_per_step(o, [&] { sim.advance(); }));
     const double fluid = slowest(median_per_step(o, [&] { sim.fluid().advance(); }));
     const double capsule =
-        sim.capsule()
-            ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
-            : 0.0;
+        sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
+                      : 0.0;
     const double halo = slowest(median_per_step(o, [&] { sim.fluid().exchange_halo(); }));
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
     std::ostream null_stream(nullptr);
