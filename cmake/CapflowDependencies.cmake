@@ -28,6 +28,19 @@ if(CAPFLOW_ENABLE_HDF5)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# METIS (orders the membrane mesh for the force assembly) ships no CMake config.
+find_path(METIS_INCLUDE_DIR metis.h HINTS ${CAPFLOW_EXTRA_INCLUDE_DIRS})
+find_library(METIS_LIBRARY metis HINTS ${CAPFLOW_EXTRA_LIBRARY_DIRS})
+if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+  add_library(capflow_metis INTERFACE)
+  target_include_directories(capflow_metis SYSTEM INTERFACE ${METIS_INCLUDE_DIR})
+  target_link_libraries(capflow_metis INTERFACE ${METIS_LIBRARY})
+  target_compile_definitions(capflow_metis INTERFACE CAPFLOW_USE_METIS=1)
+  message(STATUS "METIS: ${METIS_LIBRARY}")
+else()
+  message(STATUS "METIS not found: the membrane keeps the icosphere's node order")
+endif()
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 

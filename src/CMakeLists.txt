@@ -17,8 +17,11 @@ target_link_libraries(capflow_geometry PUBLIC capflow_lbm)
 
 add_library(capflow_membrane)
 capflow_device_sources(capflow_membrane membrane/membrane.cpp)
-target_sources(capflow_membrane PRIVATE membrane/mesh.cpp)
+target_sources(capflow_membrane PRIVATE membrane/mesh.cpp membrane/mesh_ordering.cpp)
 target_link_libraries(capflow_membrane PUBLIC capflow_core)
+if(TARGET capflow_metis)
+  target_link_libraries(capflow_membrane PRIVATE capflow_metis)
+endif()
 
 add_library(capflow_ibm)
 capflow_device_sources(capflow_ibm ibm/coupling.cpp)

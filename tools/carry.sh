@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Puts into .carry/ (ignored by git) what the GPU machine lacks and the build needs:
-# the toml++ headers (header-only use). The device tool carries .carry with the tree.
+# the toml++ headers (header-only use) and METIS. The device tool carries .carry with the tree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p .carry/include
 cp -r /usr/include/toml++ .carry/include/
+# METIS (Debian's 5.1.0, 32-bit idx_t): header and shared library; it needs only libc/libm.
+mkdir -p .carry/lib
+cp /usr/include/metis.h .carry/include/
+cp -a /usr/lib/x86_64-linux-gnu/libmetis.so* .carry/lib/
 # CPU references for tools/gpu-check.sh (fp64 runs of the same scenes on this machine).
 capflow=${CAPFLOW:-build/cpu/src/capflow}
 mkdir -p .carry/reference

@@ -17,7 +17,8 @@ out=$(cd "$out" && pwd)
 export PATH=/usr/local/cuda/bin:$PATH
 generator=()
 command -v ninja > /dev/null && generator=(-G Ninja)
-extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include")
+extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib")
+export LD_LIBRARY_PATH="$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
 py=python3
 [[ -x /usr/bin/python3 ]] && py=/usr/bin/python3
 

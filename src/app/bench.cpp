@@ -4,6 +4,7 @@
 #include "capflow/core/device_info.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/core/stopwatch.hpp"
+#include "capflow/membrane/mesh_ordering.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -139,6 +140,24 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                    1e3 * capsule, step / fluid);
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
                "halo exchange alone", 1e3 * halo, sim.fluid().halo_bytes());
+    if (sim.capsule()) {
+        // The force assembly in the icosphere's node order and in METIS's.
+        const membrane::Membrane& reference = sim.capsule()->membrane();
+        const auto assembly_time = [&](const membrane::TriangleMesh& mesh) {
+            membrane::Membrane m(mesh, reference.parameters());
+            std::vector<Vec3> x = mesh.nodes;
+            for (Vec3& v : x)
+                v = Vec3{1.05 * v.x, 0.97 * v.y, v.z};
+            DeviceBuffer<Vec3> xd(x), fd(x.size());
+            return slowest(median_per_step(o, [&] { m.compute_forces(xd.data(), fd.data()); }));
+        };
+        fmt::print(shown, "{:<28} {:>12.4f}\n", "membrane forces (icosphere)",
+                   1e3 * assembly_time(reference.mesh()));
+        if (membrane::metis_available())
+            fmt::print(shown, "{:<28} {:>12.4f}\n", "membrane forces (METIS)",
+                       1e3 * assembly_time(membrane::reorder_nodes(
+                                 reference.mesh(), membrane::metis_node_order(reference.mesh()))));
+    }
     if (json && comm.is_root())
         *json << fmt::format("{{\"scene\": \"{}\", \"precision\": \"{}\", \"fluid_cells\": {}, "
                              "\"ranks\": {}, \"step_s\": {:.6e}, \"fluid_s\": {:.6e}, "

@@ -1,5 +1,8 @@
 // Icosphere and biconcave meshes: counts, closure, orientation, volume and area.
 #include "capflow/membrane/mesh.hpp"
+#include "capflow/membrane/mesh_ordering.hpp"
+
+#include <algorithm>
 
 #include <gtest/gtest.h>
 
@@ -58,6 +61,34 @@ TEST(Mesh, BiconcaveShapeHasTheEvansFungThickness)
     const double reduced = enclosed_volume(m.nodes, m) / (4.0 / 3.0 * std::numbers::pi);
     EXPECT_NEAR(reduced, 0.3758, 3.8e-3);
     EXPECT_EQ(build_hinges(m).size(), static_cast<std::size_t>(3 * m.n_triangles() / 2));
+}
+
+} // namespace
+} // namespace capflow::membrane
+
+namespace capflow::membrane {
+namespace {
+
+TEST(MeshOrdering, ReorderingKeepsTheSurface)
+{
+    const TriangleMesh m = icosphere(3, 1.0);
+    std::vector<int> reversed(m.nodes.size());
+    for (std::size_t i = 0; i < reversed.size(); ++i)
+        reversed[i] = static_cast<int>(reversed.size() - 1 - i);
+    const TriangleMesh r = reorder_nodes(m, reversed);
+    // Renumbering changes no geometry: volume and area to round-off, same hinges.
+    EXPECT_NEAR(enclosed_volume(r.nodes, r), enclosed_volume(m.nodes, m), 1e-13);
+    EXPECT_NEAR(surface_area(r.nodes, r), surface_area(m.nodes, m), 1e-13);
+    EXPECT_EQ(build_hinges(r).size(), build_hinges(m).size());
+    if (metis_available()) {
+        const std::vector<int> order = metis_node_order(m);
+        std::vector<int> sorted = order;
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t i = 0; i < sorted.size(); ++i)
+            ASSERT_EQ(sorted[i], static_cast<int>(i)) << "not a permutation";
+        const TriangleMesh o = reorder_nodes(m, order);
+        EXPECT_NEAR(enclosed_volume(o.nodes, o), enclosed_volume(m.nodes, m), 1e-13);
+    }
 }
 
 } // namespace
