@@ -8,7 +8,7 @@ cp -r /usr/include/toml++ .carry/include/
 # METIS (Debian's 5.1.0, 32-bit idx_t): header and shared library; it needs only libc/libm.
 mkdir -p .carry/lib
 cp /usr/include/metis.h .carry/include/
-cp -a /usr/lib/x86_64-linux-gnu/libmetis.so* .carry/lib/
+for name in libmetis.so libmetis.so.5; do cp -L /usr/lib/x86_64-linux-gnu/$name .carry/lib/$name; done
 # CPU references for tools/gpu-check.sh (fp64 runs of the same scenes on this machine).
 capflow=${CAPFLOW:-build/cpu/src/capflow}
 mkdir -p .carry/reference
