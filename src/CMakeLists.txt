@@ -41,7 +41,15 @@ target_link_libraries(capflow_analysis PUBLIC capflow_geometry capflow_membrane
 
 add_library(capflow_io io/scene.cpp io/units.cpp)
 target_link_libraries(capflow_io PUBLIC capflow_geometry capflow_membrane capflow_ibm
-                      PRIVATE capflow_tomlplusplus)
+                      capflow_parallel PRIVATE capflow_tomlplusplus)
+if(CAPFLOW_ENABLE_HDF5)
+  target_sources(capflow_io PRIVATE io/checkpoint.cpp)
+  target_include_directories(capflow_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(capflow_io PRIVATE ${HDF5_C_LIBRARIES})
+  if(CAPFLOW_ENABLE_MPI)
+    target_link_libraries(capflow_io PRIVATE MPI::MPI_C)
+  endif()
+endif()
 
 add_library(capflow_app app/fluid_simulation.cpp app/run_scene.cpp app/bench.cpp app/info.cpp)
 capflow_device_sources(capflow_app app/capsule_stage.cpp)
@@ -50,8 +58,7 @@ target_link_libraries(capflow_app PUBLIC capflow_io capflow_analysis capflow_lbm
 target_compile_definitions(capflow_app PRIVATE CAPFLOW_VERSION="${PROJECT_VERSION}"
                            CAPFLOW_GIT_COMMIT="${CAPFLOW_GIT_COMMIT}")
 if(CAPFLOW_ENABLE_HDF5)
-  target_include_directories(capflow_app PRIVATE ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(capflow_app PRIVATE ${HDF5_C_LIBRARIES})
+  target_sources(capflow_app PRIVATE app/checkpointing.cpp)
 endif()
 
 add_executable(capflow app/main.cpp)

@@ -47,6 +47,13 @@ add_test(NAME cli.check_capsule_demo COMMAND capflow check
          ${PROJECT_SOURCE_DIR}/inputs/capsule_demo.toml)
 set_tests_properties(cli.check_capsule_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "membrane: skalak FEM.*coupling: peskin4")
+if(CAPFLOW_ENABLE_HDF5)
+  add_test(NAME cli.signals_and_kill
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_signals.sh $<TARGET_FILE:capflow>
+                   ${CMAKE_CURRENT_BINARY_DIR}/signals)
+  set_tests_properties(cli.signals_and_kill PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "PASS"
+    FAIL_REGULAR_EXPRESSION "FAIL" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+endif()
 add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
 set_tests_properties(cli.check_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "active stages")
@@ -71,6 +78,10 @@ if(CAPFLOW_ENABLE_MPI)
 
   capflow_mpi_test(test_parallel SOURCES parallel/test_halo.cpp parallel/test_distributed.cpp
                    LIBS capflow_app RANKS 1 2 3)
+  if(CAPFLOW_ENABLE_HDF5)
+    capflow_mpi_test(test_checkpoint SOURCES parallel/test_checkpoint.cpp LIBS capflow_app
+                     RANKS 1 2 3)
+  endif()
 
   # More ranks than slices: refused with the count the channel allows.
   add_test(NAME cli.too_many_ranks

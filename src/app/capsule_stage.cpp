@@ -187,6 +187,22 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
 }
 
 template <class Real>
+void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
+                                 const std::vector<Vec3>& forces, FluidSimulation<Real>& fluid)
+{
+    const Index n = m_membrane.n_nodes();
+    if (static_cast<Index>(positions.size()) != n || static_cast<Index>(forces.size()) != n)
+        throw Error("restore: the checkpoint's membrane has " + std::to_string(positions.size()) +
+                    " nodes, the scene's " + std::to_string(n));
+    m_x.copy_from_host(positions);
+    m_force.copy_from_host(forces);
+    Real* field = fluid.force_field();
+    ibm::clear_slices(m_grid, 0, m_channel.nz, field);
+    slices_around(m_x.data(), n, ibm::delta_half_width(m_delta), m_spread_first, m_spread_count);
+    ibm::spread_forces(m_delta, m_grid, m_x.data(), m_force.data(), n, field);
+}
+
+template <class Real>
 long CapsuleStage<Real>::nodes_outside() const
 {
     const Vec3* x = m_x.data();

@@ -146,6 +146,24 @@ void FluidSimulation<Real>::advance()
 }
 
 template <class Real>
+void FluidSimulation<Real>::restore(const std::vector<Real>& slab, long step, double target_mass)
+{
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
+    const auto n_slice = static_cast<std::size_t>(m_channel.nx) * m_channel.ny;
+    const auto block = n_slice * static_cast<std::size_t>(m_slabs.local_count());
+    if (slab.size() != lbm::n_velocities * block)
+        throw Error("restore: the slab does not match this rank's lattice");
+    std::vector<Real> all = m_lattice.populations_to_host();
+    for (std::size_t q = 0; q < lbm::n_velocities; ++q)
+        std::copy(slab.begin() + q * block, slab.begin() + (q + 1) * block,
+                  all.begin() + q * n + n_slice);
+    m_lattice.load_populations(all);
+    exchange_halo();
+    m_step = step;
+    m_target_mass = target_mass;
+}
+
+template <class Real>
 void FluidSimulation<Real>::exchange_halo()
 {
     m_halo.start(m_lattice.populations());

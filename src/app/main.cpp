@@ -67,6 +67,12 @@ int main(int argc, char** argv)
     auto* run = cli.add_subcommand("run", "run a scene");
     run->add_option("scene", scene_path, "scene file (TOML)")->required();
     run->add_option("--out", out_dir, "output folder (default: out)");
+    std::string restart;
+    run->add_option("--restart", restart,
+                    "continue from a checkpoint file, or 'latest' (newest in OUT/checkpoints)");
+    std::string checkpoint_path;
+    auto* verify = cli.add_subcommand("verify", "check a checkpoint file (header, checksums)");
+    verify->add_option("checkpoint", checkpoint_path, "checkpoint file (HDF5)")->required();
 
     auto* check = cli.add_subcommand("check", "print derived lattice parameters and stages");
     check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -96,7 +102,10 @@ int main(int argc, char** argv)
     try {
         capflow::select_device(mpi.local_rank());
         if (*run)
-            return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir, std::cout);
+            return capflow::app::run_scene(capflow::io::read_scene(scene_path), out_dir, restart,
+                                           std::cout);
+        if (*verify)
+            return capflow::app::verify_checkpoint(checkpoint_path, std::cout);
         if (*check)
             return capflow::app::check_scene(capflow::io::read_scene(scene_path), std::cout);
         if (*bench)

@@ -1,18 +1,23 @@
 #include "capflow/analysis/trajectory.hpp"
+#include "capflow/app/checkpointing.hpp"
 #include "capflow/app/commands.hpp"
 #include "capflow/app/simulation.hpp"
 #include "capflow/core/device_info.hpp"
 #include "capflow/core/device_memory.hpp"
 #include "capflow/core/error.hpp"
+#include "capflow/io/checkpoint.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 #include <vector>
 
 namespace capflow::app {
@@ -167,11 +172,62 @@ std::string capsule_summary(const io::Scene& scene, const io::LatticeUnits& u,
         json_number(worst_area));
 }
 
-/// Steps between two checks that every membrane node is inside the channel.
+/// Steps between two checks that every membrane node is inside the channel, and that no
+/// rank received a stop signal.
 constexpr long capsule_check_interval = 16;
 
+/// Set by SIGTERM, SIGUSR1 (Slurm's warning) and SIGINT: finish the step, checkpoint, exit 4.
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void request_stop(int)
+{
+    stop_requested = 1;
+}
+
+/// Rows of a CSV file as maps from the header's names to numbers.
+std::vector<std::map<std::string, double>> read_csv(const std::string& path)
+{
+    std::vector<std::map<std::string, double>> rows;
+    std::ifstream in(path);
+    std::string line;
+    if (!std::getline(in, line))
+        return rows;
+    std::vector<std::string> names;
+    std::stringstream header(line);
+    for (std::string name; std::getline(header, name, ',');)
+        names.push_back(name);
+    while (std::getline(in, line)) {
+        std::stringstream fields(line);
+        std::map<std::string, double> row;
+        std::string field;
+        for (std::size_t i = 0; i < names.size() && std::getline(fields, field, ','); ++i)
+            row[names[i]] = field == "nan" ? std::nan("") : std::stod(field);
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+/// Keeps the lines of a CSV file whose first column `key` is <= limit (a restart drops
+/// what a run wrote after its checkpoint); returns the kept text.
+std::string rows_up_to(const std::string& path, const std::string& key, double limit)
+{
+    std::ifstream in(path);
+    std::string line, kept;
+    if (!std::getline(in, line))
+        return kept;
+    kept = line + "\n";
+    const auto rows = read_csv(path);
+    std::size_t i = 0;
+    while (std::getline(in, line)) {
+        if (i < rows.size() && rows[i].count(key) && rows[i].at(key) <= limit)
+            kept += line + "\n";
+        ++i;
+    }
+    return kept;
+}
+
 template <class Real>
-int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& root_log)
+int run_with(const io::Scene& scene, const std::string& out_dir, const std::string& restart,
+             std::ostream& root_log)
 {
     Simulation<Real> simulation(scene);
     FluidSimulation<Real>& sim = simulation.fluid();
@@ -185,28 +241,84 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
     print_parameters(scene, u, sim.channel(), log);
     print_stages(stages, log);
 
+    const std::string checkpoint_dir = out_dir + "/checkpoints";
+    std::string restart_file = restart;
+    if (restart == "latest") {
+        restart_file = io::latest_checkpoint(checkpoint_dir);
+        if (restart_file.empty())
+            throw InputError("--restart", "no checkpoint in " + checkpoint_dir);
+    }
+#if defined(CAPFLOW_USE_HDF5)
+    if (!restart_file.empty()) {
+        restore_checkpoint(simulation, scene, restart_file);
+        fmt::print(log, "restarted from {} at step {} (t* = {:.6g})\n", restart_file, sim.step(),
+                   sim.t_star());
+    }
+#else
+    if (!restart_file.empty() || scene.run.checkpoint_every > 0.0)
+        throw InputError("run.checkpoint_every", "checkpoints need a build with HDF5");
+#endif
+    const long first_step = sim.step();
+
+    // A restart keeps the rows written up to its checkpoint and continues them.
+    std::string kept_timeseries, kept_profiles;
+    std::vector<std::map<std::string, double>> kept_rows;
+    if (root && first_step > 0) {
+        kept_timeseries =
+            rows_up_to(out_dir + "/timeseries.csv", "step", static_cast<double>(first_step) - 0.5);
+        kept_profiles =
+            rows_up_to(out_dir + "/profiles.csv", "t_star", sim.t_star() * (1.0 - 1e-12) - 1e-12);
+        kept_rows = read_csv(out_dir + "/timeseries.csv");
+    }
     std::ofstream timeseries, profiles;
     double cannot_write = 0.0;
     if (root) {
         std::error_code ignored;
-        std::filesystem::create_directories(out_dir, ignored);
+        std::filesystem::create_directories(checkpoint_dir, ignored);
         timeseries.open(out_dir + "/timeseries.csv");
         profiles.open(out_dir + "/profiles.csv");
         cannot_write = !timeseries || !profiles ? 1.0 : 0.0;
     }
     if (sim.communicator().max(cannot_write) > 0.0)
         throw Error("cannot write into the output folder '" + out_dir + "'");
-    timeseries << "step,t_star,dpdz_star,flow_rate,flow_rate_exact,centreline_velocity,"
-                  "centreline_velocity_exact,l2_error";
-    if (capsule)
-        timeseries << ",r_c_over_R,x_c_over_R,y_c_over_R,z_c_over_D,D12,D_shear_plane,T_iso_mean,"
-                      "T_iso_max,volume_error,area_error";
-    timeseries << "\n";
-    profiles << "t_star,r_over_R,u_z_over_Vmax,exact\n";
+    if (!kept_timeseries.empty()) {
+        timeseries << kept_timeseries;
+        profiles << kept_profiles;
+    } else {
+        timeseries << "step,t_star,dpdz_star,flow_rate,flow_rate_exact,centreline_velocity,"
+                      "centreline_velocity_exact,l2_error";
+        if (capsule)
+            timeseries << ",r_c_over_R,x_c_over_R,y_c_over_R,z_c_over_D,D12,D_shear_plane,"
+                          "T_iso_mean,T_iso_max,volume_error,area_error";
+        timeseries << "\n";
+        profiles << "t_star,r_over_R,u_z_over_Vmax,exact\n";
+    }
 
     std::vector<FlowSample> samples;
     std::vector<CapsuleSample> capsule_samples;
     std::vector<double> sample_times;
+    // The samples before a restart, for the summary's analysis.
+    for (const auto& row : kept_rows) {
+        if (row.at("step") >= static_cast<double>(first_step))
+            break;
+        FlowSample f;
+        f.step = std::lround(row.at("step"));
+        f.t_star = row.at("t_star");
+        f.flow_rate = row.at("flow_rate");
+        f.flow_rate_exact = row.at("flow_rate_exact");
+        f.l2_error = row.at("l2_error");
+        samples.push_back(f);
+        sample_times.push_back(f.t_star);
+        if (capsule && row.count("r_c_over_R")) {
+            CapsuleSample c;
+            c.r_over_R = row.at("r_c_over_R");
+            c.d12 = row.at("D12");
+            c.t_iso_mean = row.at("T_iso_mean");
+            c.volume_error = row.at("volume_error");
+            c.area_error = row.at("area_error");
+            capsule_samples.push_back(c);
+        }
+    }
     const auto write_sample = [&] {
         const FlowSample s = sim.sample();
         if (!std::isfinite(s.max_velocity) || s.max_velocity > 0.5) {
@@ -260,30 +372,73 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
                                     csv_number(p.exact[b]));
     };
 
-    if (!write_sample())
-        return exit_blow_up;
-    write_profile();
+    const long checkpoint_interval =
+        scene.run.checkpoint_every > 0.0
+            ? std::max(1L, std::lround(scene.run.checkpoint_every * u.steps_per_t_star))
+            : 0;
+    const auto checkpoint = [&] {
+#if defined(CAPFLOW_USE_HDF5)
+        const std::string path =
+            fmt::format("{}/checkpoint_{:010d}.h5", checkpoint_dir, sim.step());
+        save_checkpoint(simulation, scene, path);
+        if (root)
+            io::prune_checkpoints(checkpoint_dir, scene.run.checkpoint_keep);
+        fmt::print(log, "checkpoint {} (step {}, t* = {:.6g})\n", path, sim.step(), sim.t_star());
+#endif
+    };
+    const auto dump_blow_up = [&] {
+#if defined(CAPFLOW_USE_HDF5)
+        // The state that blew up, for inspection; marked as not restartable. The last
+        // good checkpoints stay in the checkpoint folder.
+        save_checkpoint(simulation, scene, out_dir + "/blowup.h5", false);
+        fmt::print(log, "diagnostic dump (not restartable): {}/blowup.h5\n", out_dir);
+#endif
+    };
+    stop_requested = 0;
+    std::signal(SIGTERM, request_stop);
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGUSR1, request_stop);
+
+    if (first_step == 0) {
+        if (!write_sample()) {
+            dump_blow_up();
+            return exit_blow_up;
+        }
+        write_profile();
+    }
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_progress = start;
     double stepping_seconds = 0.0;
-    bool blew_up = false;
-    while (sim.step() < u.n_steps) {
+    bool blew_up = false, stopped = false;
+    while (sim.step() < u.n_steps && !stopped) {
         const long chunk_end =
             std::min(u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
         const auto chunk_start = clock::now();
         bool capsule_left = false;
-        while (sim.step() < chunk_end && !capsule_left) {
+        while (sim.step() < chunk_end && !capsule_left && !stopped) {
             simulation.advance();
             // A membrane node that crosses the wall is caught within capsule_check_interval
             // steps, before its force, spread into solid cells, can corrupt the flow.
-            if (capsule && sim.step() % capsule_check_interval == 0)
-                capsule_left = capsule->nodes_outside() > 0;
+            if (sim.step() % capsule_check_interval == 0) {
+                if (capsule)
+                    capsule_left = capsule->nodes_outside() > 0;
+                stopped = sim.communicator().max(static_cast<double>(stop_requested)) > 0.0;
+            }
+            if (checkpoint_interval > 0 && sim.step() % checkpoint_interval == 0 &&
+                sim.step() < u.n_steps)
+                checkpoint();
         }
         memory::synchronize();
         stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
         if (!write_sample()) {
             blew_up = true;
+            dump_blow_up();
+            break;
+        }
+        if (stopped) {
+            fmt::print(log, "stop signal: writing a checkpoint at step {}\n", sim.step());
+            checkpoint();
             break;
         }
         if (sim.step() % u.profile_interval == 0 || sim.step() == u.n_steps)
@@ -292,9 +447,9 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
         if (std::chrono::duration<double>(now - last_progress).count() >=
             scene.run.progress_every) {
             const double mlups = 1e-6 * static_cast<double>(sim.n_fluid_cells()) *
-                                 static_cast<double>(sim.step()) / stepping_seconds;
+                                 static_cast<double>(sim.step() - first_step) / stepping_seconds;
             const double elapsed = std::chrono::duration<double>(now - start).count();
-            const double eta = elapsed / static_cast<double>(sim.step()) *
+            const double eta = elapsed / static_cast<double>(sim.step() - first_step) *
                                static_cast<double>(u.n_steps - sim.step());
             fmt::print(log, "step {:>9}/{}  t* = {:<10.5g} ", sim.step(), u.n_steps, sim.t_star());
             if (capsule)
@@ -306,9 +461,15 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
         }
     }
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
+    // The end of a run is a checkpoint too: a longer t_star_end can continue from it.
+    if (!blew_up && !stopped && checkpoint_interval > 0 && sim.step() > first_step)
+        checkpoint();
+    std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGUSR1, SIG_DFL);
     const double mlups = stepping_seconds > 0.0
                              ? 1e-6 * static_cast<double>(sim.n_fluid_cells()) *
-                                   static_cast<double>(sim.step()) / stepping_seconds
+                                   static_cast<double>(sim.step() - first_step) / stepping_seconds
                              : 0.0;
     const PeriodComparison cmp = compare_last_period(samples, u);
     const DeviceInfo device = query_device();
@@ -318,7 +479,12 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
         summary.open(out_dir + "/summary.json");
     summary << "{\n";
     summary << "  \"scene\": " << json_string(scene.name) << ",\n";
-    summary << "  \"status\": " << json_string(blew_up ? "blow-up" : "done") << ",\n";
+    summary << "  \"status\": "
+            << json_string(blew_up   ? "blow-up"
+                           : stopped ? "stopped by a signal"
+                                     : "done")
+            << ",\n";
+    summary << "  \"first_step\": " << first_step << ",\n";
     summary << "  \"device\": " << json_string(device.backend + ": " + device.name) << ",\n";
     summary << "  \"precision\": " << json_string(io::to_string(scene.numerics.precision)) << ",\n";
     summary << "  \"lattice\": [" << sim.channel().nx << ", " << sim.channel().ny << ", "
@@ -353,20 +519,45 @@ int run_with(const io::Scene& scene, const std::string& out_dir, std::ostream& r
     summary << "}\n";
 
     fmt::print(log, "{} after {} steps, t* = {:.6g}: wall {:.2f} s, {:.1f} MLUPS",
-               blew_up ? "stopped" : "done", sim.step(), sim.t_star(), wall, mlups);
+               blew_up || stopped ? "stopped" : "done", sim.step(), sim.t_star(), wall, mlups);
     if (std::isfinite(cmp.l2_error_mean))
         fmt::print(log, ", L2 error {:.3e}", cmp.l2_error_mean);
     fmt::print(log, "\noutputs in {}\n", out_dir);
-    return blew_up ? exit_blow_up : exit_done;
+    return blew_up ? exit_blow_up : stopped ? exit_signal : exit_done;
 }
 
 } // namespace
 
-int run_scene(const io::Scene& scene, const std::string& out_dir, std::ostream& log)
+int run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& restart,
+              std::ostream& log)
 {
     if (scene.numerics.precision == io::Precision::fp32)
-        return run_with<float>(scene, out_dir, log);
-    return run_with<double>(scene, out_dir, log);
+        return run_with<float>(scene, out_dir, restart, log);
+    return run_with<double>(scene, out_dir, restart, log);
+}
+
+int verify_checkpoint(const std::string& path, std::ostream& out)
+{
+#if defined(CAPFLOW_USE_HDF5)
+    const parallel::Communicator self = parallel::Communicator::self();
+    const io::CheckpointHeader h = io::read_checkpoint_header(path, self);
+    io::MembraneState membrane;
+    if (h.precision == "fp32") {
+        io::FluidSlab<float> slab{0, h.nz, {}};
+        io::read_checkpoint(path, slab, membrane, self);
+    } else {
+        io::FluidSlab<double> slab{0, h.nz, {}};
+        io::read_checkpoint(path, slab, membrane, self);
+    }
+    fmt::print(out,
+               "{}: valid {}checkpoint, step {}, t* = {:.6g}, lattice {} x {} x {}, {}, "
+               "{} membrane nodes, written by capflow {}\n",
+               path, h.restartable ? "" : "(NOT restartable: blow-up dump) ", h.step, h.t_star,
+               h.nx, h.ny, h.nz, h.precision, membrane.positions.size() / 3, h.version);
+    return h.restartable ? exit_done : exit_bad_input;
+#else
+    throw InputError(path, "this build has no HDF5");
+#endif
 }
 
 int check_scene(const io::Scene& scene, std::ostream& out)

@@ -263,6 +263,8 @@ RunScene read_run(SectionReader& r)
     run.sample_every = r.number("sample_every", run.t_star_end / 100.0, 0.0, run.t_star_end, true);
     run.profile_every = r.number("profile_every", run.t_star_end / 10.0, 0.0, run.t_star_end, true);
     run.progress_every = r.number("progress_every", run.progress_every, 0.0, 1e6, true);
+    run.checkpoint_every = r.number("checkpoint_every", 0.0, 0.0, 1e7);
+    run.checkpoint_keep = r.integer("checkpoint_keep", run.checkpoint_keep, 1, 1000);
     return run;
 }
 

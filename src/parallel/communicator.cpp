@@ -67,6 +67,26 @@ long Communicator::sum(long value) const
     return value;
 }
 
+std::uint64_t Communicator::sum_wrapping(std::uint64_t value) const
+{
+    if (m_size > 1)
+        check(MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce(uint64)");
+    return value;
+}
+
+void Communicator::send(const void* data, std::size_t bytes, int to, int tag) const
+{
+    check(MPI_Send(data, static_cast<int>(bytes), MPI_BYTE, to, tag, MPI_COMM_WORLD), "MPI_Send");
+}
+
+void Communicator::receive(void* data, std::size_t bytes, int from, int tag) const
+{
+    check(MPI_Recv(data, static_cast<int>(bytes), MPI_BYTE, from, tag, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE),
+          "MPI_Recv");
+}
+
 std::vector<double> Communicator::all_gather(const std::vector<double>& local) const
 {
     if (m_size == 1)

@@ -47,6 +47,11 @@ public:
     const std::vector<std::string>& stages() const { return m_stages; }
     const membrane::Membrane& membrane() const { return m_membrane; }
     std::vector<Vec3> positions() const { return m_x.to_host(); }
+    std::vector<Vec3> forces() const { return m_force.to_host(); }
+    /// Restores nodes and the forces of the last step (a restart) and spreads the forces
+    /// again, so the force field is the one the checkpointed step left.
+    void restore(const std::vector<Vec3>& positions, const std::vector<Vec3>& forces,
+                 FluidSimulation<Real>& fluid);
 
 private:
     /// Node positions and forces from `root` to every rank.

@@ -12,9 +12,14 @@ namespace capflow::app {
 inline constexpr int exit_done = 0;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_blow_up = 3;
+inline constexpr int exit_signal = 4; ///< stopped by a signal after writing a checkpoint
 
 /// Runs the scene and writes timeseries.csv, profiles.csv and summary.json into out_dir.
-int run_scene(const io::Scene& scene, const std::string& out_dir, std::ostream& log);
+/// restart: a checkpoint file, "latest" (the newest in DIR/checkpoints), or empty.
+int run_scene(const io::Scene& scene, const std::string& out_dir, const std::string& restart,
+              std::ostream& log);
+/// Checks a checkpoint file (header, checksums); prints what it holds.
+int verify_checkpoint(const std::string& path, std::ostream& out);
 
 /// Prints the derived lattice parameters and the active stages without running.
 int check_scene(const io::Scene& scene, std::ostream& out);

@@ -85,6 +85,10 @@ public:
     std::vector<Real> velocity_to_host() const;
     /// The post-collision populations of this rank's slab, without ghosts (checks).
     std::vector<Real> slab_populations() const;
+    /// Restores a state written by slab_populations() at `step` (a restart): the ghosts
+    /// are refilled by a halo exchange.
+    void restore(const std::vector<Real>& slab, long step, double target_mass);
+    double target_mass() const { return m_target_mass; }
     /// u of the cells in global slices z_first .. z_first + n_z - 1 (mod nz) that this
     /// rank holds, into a backend array of 3 local cells (ghosts included) in the local
     /// layout (the immersed boundary's interpolation source).

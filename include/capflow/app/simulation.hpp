@@ -14,7 +14,9 @@ namespace capflow::app {
 template <class Real>
 class Simulation {
 public:
-    explicit Simulation(const io::Scene& scene) : m_fluid(scene)
+    explicit Simulation(const io::Scene& scene,
+                        parallel::Communicator comm = parallel::Communicator::world())
+        : m_fluid(scene, false, comm)
     {
         if (scene.capsule)
             m_capsule = std::make_unique<CapsuleStage<Real>>(scene, m_fluid);

@@ -41,6 +41,8 @@ public:
 
     /// Populations of every cell to host memory (checks and I/O only).
     std::vector<Real> populations_to_host() const { return m_f[m_current].to_host(); }
+    /// Sets the current populations of every cell (a restart).
+    void load_populations(const std::vector<Real>& host) { m_f[m_current].copy_from_host(host); }
 
 private:
     LatticeShape m_shape;

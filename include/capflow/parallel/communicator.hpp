@@ -5,6 +5,7 @@
 /// is not CUDA-aware, so device data is staged through the host by the callers.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace capflow::parallel {
@@ -34,6 +35,11 @@ public:
         return value;
     }
     long sum(long value) const;
+    /// Sum modulo 2^64 (checksums).
+    std::uint64_t sum_wrapping(std::uint64_t value) const;
+    /// Blocking point-to-point transfer of bytes.
+    void send(const void* data, std::size_t bytes, int to, int tag) const;
+    void receive(void* data, std::size_t bytes, int from, int tag) const;
     /// Every rank's `local` values, concatenated in rank order, on every rank.
     std::vector<double> all_gather(const std::vector<double>& local) const;
     /// Broadcast n bytes from `root`.

@@ -1,0 +1,133 @@
+#include "capflow/app/checkpointing.hpp"
+
+#include "capflow/core/error.hpp"
+#include "capflow/io/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <sstream>
+
+namespace capflow::app {
+
+std::string physics_fingerprint(const io::Scene& scene, const io::LatticeUnits& u,
+                                const geometry::Channel& channel)
+{
+    std::string f;
+    f += fmt::format("lattice = {} x {} x {}\n", channel.nx, channel.ny, channel.nz);
+    f += fmt::format("precision = {}\n", io::to_string(scene.numerics.precision));
+    f += fmt::format("shape = {}\n", geometry::to_string(channel.shape));
+    f += fmt::format("collision = {}\n", io::to_string(scene.numerics.collision));
+    f += fmt::format("trt_magic = {:.17g}\n", scene.numerics.trt_magic);
+    f += fmt::format("wall = {}\n", io::to_string(scene.channel.wall));
+    f += fmt::format("tau = {:.17g}\n", u.tau);
+    f += fmt::format("body_force0 = {:.17g}\n", u.body_force0);
+    f += fmt::format("pulsation_amplitude = {:.17g}\n", u.amplitude);
+    f += fmt::format("omega = {:.17g}\n", u.omega);
+    f += fmt::format("wall_velocity = {:.17g}\n", channel.upper_wall_velocity);
+    if (scene.capsule) {
+        const io::CapsuleScene& c = *scene.capsule;
+        f += fmt::format("capsule.shape = {}\n", io::to_string(c.shape));
+        f += fmt::format("capsule.law = {}\n", io::to_string(c.law));
+        f += fmt::format("capsule.Gs = {:.17g}\n", u.shear_modulus);
+        f += fmt::format("capsule.skalak_C = {:.17g}\n", c.skalak_c);
+        f += fmt::format("capsule.k_b = {:.17g}\n", u.bending_modulus);
+        f += fmt::format("capsule.k_v = {:.17g}\n", u.volume_stiffness);
+        f += fmt::format("capsule.volume_projection = {}\n", c.volume_projection);
+        f += fmt::format("capsule.mesh_level = {}\n", c.mesh_level);
+        f += fmt::format("numerics.delta = {}\n", io::to_string(scene.numerics.delta));
+        f += fmt::format("numerics.membrane_integrator = {}\n",
+                         io::to_string(scene.numerics.membrane_integrator));
+    } else {
+        f += "capsule = none\n";
+    }
+    return f;
+}
+
+template <class Real>
+void save_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std::string& path,
+                     bool restartable)
+{
+    FluidSimulation<Real>& fluid = sim.fluid();
+    io::CheckpointHeader h;
+    h.step = fluid.step();
+    h.t_star = fluid.t_star();
+    h.target_mass = fluid.target_mass();
+    h.precision = io::to_string(scene.numerics.precision);
+    h.nx = fluid.channel().nx;
+    h.ny = fluid.channel().ny;
+    h.nz = fluid.channel().nz;
+    h.scene_text = scene.text;
+    h.fingerprint = physics_fingerprint(scene, fluid.units(), fluid.channel());
+    h.version = std::string(CAPFLOW_VERSION) + " (" + CAPFLOW_GIT_COMMIT + ")";
+    h.restartable = restartable;
+    io::FluidSlab<Real> slab;
+    slab.z_begin = fluid.slabs().local_begin();
+    slab.nz_local = fluid.slabs().local_count();
+    slab.populations = fluid.slab_populations();
+    io::MembraneState membrane;
+    if (const CapsuleStage<Real>* capsule = sim.capsule()) {
+        for (const Vec3& v : capsule->positions())
+            membrane.positions.insert(membrane.positions.end(), {v.x, v.y, v.z});
+        for (const Vec3& v : capsule->forces())
+            membrane.forces.insert(membrane.forces.end(), {v.x, v.y, v.z});
+    }
+    io::write_checkpoint(path, h, slab, membrane, fluid.communicator());
+}
+
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text)
+{
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    return lines;
+}
+
+} // namespace
+
+template <class Real>
+void restore_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std::string& path)
+{
+    FluidSimulation<Real>& fluid = sim.fluid();
+    const io::CheckpointHeader h = io::read_checkpoint_header(path, fluid.communicator());
+    if (!h.restartable)
+        throw InputError("--restart", path + " is a blow-up diagnostic dump, not a checkpoint");
+    const std::string mine = physics_fingerprint(scene, fluid.units(), fluid.channel());
+    if (mine != h.fingerprint) {
+        const std::vector<std::string> a = lines_of(h.fingerprint), b = lines_of(mine);
+        std::string differences;
+        for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+            const std::string x = i < a.size() ? a[i] : "(none)",
+                              y = i < b.size() ? b[i] : "(none)";
+            if (x != y)
+                differences += "\n  checkpoint: " + x + "\n  scene:      " + y;
+        }
+        throw InputError("--restart", path + " does not match the scene:" + differences);
+    }
+    io::FluidSlab<Real> slab;
+    slab.z_begin = fluid.slabs().local_begin();
+    slab.nz_local = fluid.slabs().local_count();
+    io::MembraneState membrane;
+    io::read_checkpoint(path, slab, membrane, fluid.communicator());
+    fluid.restore(slab.populations, h.step, h.target_mass);
+    if (CapsuleStage<Real>* capsule = sim.capsule()) {
+        std::vector<Vec3> x, f;
+        for (std::size_t i = 0; i + 2 < membrane.positions.size(); i += 3) {
+            x.push_back(
+                {membrane.positions[i], membrane.positions[i + 1], membrane.positions[i + 2]});
+            f.push_back({membrane.forces[i], membrane.forces[i + 1], membrane.forces[i + 2]});
+        }
+        capsule->restore(x, f, fluid);
+    }
+}
+
+template void save_checkpoint<float>(Simulation<float>&, const io::Scene&, const std::string&,
+                                     bool);
+template void save_checkpoint<double>(Simulation<double>&, const io::Scene&, const std::string&,
+                                      bool);
+template void restore_checkpoint<float>(Simulation<float>&, const io::Scene&, const std::string&);
+template void restore_checkpoint<double>(Simulation<double>&, const io::Scene&, const std::string&);
+
+} // namespace capflow::app
