@@ -275,6 +275,10 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     if (root) {
         std::error_code ignored;
         std::filesystem::create_directories(checkpoint_dir, ignored);
+        // Unfinished writes of a killed run: never valid, never renamed.
+        for (const auto& entry : std::filesystem::directory_iterator(checkpoint_dir, ignored))
+            if (entry.path().extension() == ".tmp")
+                std::filesystem::remove(entry.path(), ignored);
         timeseries.open(out_dir + "/timeseries.csv");
         profiles.open(out_dir + "/profiles.csv");
         cannot_write = !timeseries || !profiles ? 1.0 : 0.0;

@@ -41,7 +41,12 @@ for attempt in 1 2 3 4 5; do
   "$capflow" run "$work/scene.toml" --out "$work/kill" > "$work/kill.log" 2>&1 &
   pid=$!
   for _ in $(seq 100); do grep -q "^checkpoint" "$work/kill.log" && break; sleep 0.1; done
-  sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
+  if (( attempt <= 3 )); then
+    # Inside a write: as soon as a temporary file exists.
+    for _ in $(seq 2000); do compgen -G "$work/kill/checkpoints/*.tmp" > /dev/null && break; sleep 0.005; done
+  else
+    sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
+  fi
   kill -9 $pid
   wait $pid 2> /dev/null
   latest=$(ls "$work"/kill/checkpoints/checkpoint_*.h5 2> /dev/null | sort | tail -1)
