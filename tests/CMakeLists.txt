@@ -54,6 +54,14 @@ if(CAPFLOW_ENABLE_HDF5)
   set_tests_properties(cli.signals_and_kill PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "PASS"
     FAIL_REGULAR_EXPRESSION "FAIL" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
+if(CAPFLOW_ENABLE_HDF5)
+  find_program(CAPFLOW_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME cli.snapshots_xdmf
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_snapshots.sh $<TARGET_FILE:capflow>
+                   ${CAPFLOW_PYTHON} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/snapshots)
+  set_tests_properties(cli.snapshots_xdmf PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "XDMF OK.*timeseries.h5 OK" ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
 add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
 set_tests_properties(cli.check_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "active stages")

@@ -1,7 +1,9 @@
 #include "capflow/app/checkpointing.hpp"
 
+#include "capflow/analysis/capsule_shape.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/io/checkpoint.hpp"
+#include "capflow/io/snapshot.hpp"
 
 #include <fmt/format.h>
 
@@ -122,6 +124,89 @@ void restore_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std
         capsule->restore(x, f, fluid);
     }
 }
+
+template <class Real>
+void save_snapshot(Simulation<Real>& sim, const io::Scene& scene, const std::string& folder,
+                   std::vector<long>& steps, std::vector<double>& times)
+{
+    FluidSimulation<Real>& fluid = sim.fluid();
+    parallel::Communicator& comm = fluid.communicator();
+    const int stride = scene.run.snapshot_stride;
+    const int nx = fluid.channel().nx, ny = fluid.channel().ny, nz = fluid.channel().nz;
+    const int px = (nx + stride - 1) / stride, py = (ny + stride - 1) / stride;
+    std::vector<Real> rho, u;
+    fluid.moments_to_host(rho, u);
+    const std::size_t n = rho.size();
+    // This rank's points: the global slices that are multiples of the stride.
+    std::vector<float> local; // per point: rho, ux, uy, uz
+    int local_slices = 0;
+    const int begin = fluid.slabs().local_begin(), nl = fluid.slabs().local_count();
+    for (int k = 1; k <= nl; ++k) {
+        if ((begin + k - 1) % stride != 0)
+            continue;
+        ++local_slices;
+        for (int j = 0; j < ny; j += stride)
+            for (int i = 0; i < nx; i += stride) {
+                const std::size_t c = (static_cast<std::size_t>(k) * ny + j) * nx + i;
+                local.insert(local.end(),
+                             {static_cast<float>(1.0 + rho[c]), static_cast<float>(u[c]),
+                              static_cast<float>(u[n + c]), static_cast<float>(u[2 * n + c])});
+            }
+    }
+    steps.push_back(fluid.step());
+    times.push_back(fluid.t_star());
+    // Rank 0 collects the slabs in z order and writes.
+    const int tag = 41;
+    if (!comm.is_root()) {
+        comm.send(&local_slices, sizeof(int), 0, tag);
+        comm.send(local.data(), local.size() * sizeof(float), 0, tag);
+        return;
+    }
+    std::vector<float> all = local;
+    for (int r = 1; r < comm.size(); ++r) {
+        int slices = 0;
+        comm.receive(&slices, sizeof(int), r, tag);
+        std::vector<float> part(static_cast<std::size_t>(slices) * px * py * 4);
+        comm.receive(part.data(), part.size() * sizeof(float), r, tag);
+        all.insert(all.end(), part.begin(), part.end());
+    }
+    io::FluidSnapshot f;
+    f.nx = px;
+    f.ny = py;
+    f.nz = (nz + stride - 1) / stride;
+    f.stride = stride;
+    for (std::size_t p = 0; p + 3 < all.size(); p += 4) {
+        f.density.push_back(all[p]);
+        f.velocity.insert(f.velocity.end(), {all[p + 1], all[p + 2], all[p + 3]});
+    }
+    io::MembraneSnapshot m;
+    const CapsuleStage<Real>* capsule = sim.capsule();
+    if (capsule) {
+        const std::vector<Vec3> x = capsule->positions();
+        for (const Vec3& v : x)
+            m.points.insert(m.points.end(), {v.x, v.y, v.z});
+        for (const auto& t : capsule->membrane().mesh().triangles)
+            m.triangles.insert(m.triangles.end(), t.begin(), t.end());
+        analysis::membrane_tensions(x, capsule->membrane().mesh(),
+                                    capsule->membrane().reference_elements(),
+                                    capsule->membrane().parameters().law, &m.t1, &m.t2);
+        const double gs = capsule->membrane().parameters().law.shear_modulus;
+        for (std::size_t e = 0; e < m.t1.size(); ++e) {
+            m.t1[e] /= gs;
+            m.t2[e] /= gs;
+            m.t_iso.push_back(0.5 * (m.t1[e] + m.t2[e]));
+        }
+        for (const Vec3& v : capsule->node_velocities())
+            m.node_velocity.insert(m.node_velocity.end(), {v.x, v.y, v.z});
+    }
+    io::write_snapshot(folder, fluid.step(), fluid.t_star(), f, capsule ? &m : nullptr, steps,
+                       times);
+}
+
+template void save_snapshot<float>(Simulation<float>&, const io::Scene&, const std::string&,
+                                   std::vector<long>&, std::vector<double>&);
+template void save_snapshot<double>(Simulation<double>&, const io::Scene&, const std::string&,
+                                    std::vector<long>&, std::vector<double>&);
 
 template void save_checkpoint<float>(Simulation<float>&, const io::Scene&, const std::string&,
                                      bool);

@@ -171,6 +171,18 @@ void FluidSimulation<Real>::exchange_halo()
 }
 
 template <class Real>
+void FluidSimulation<Real>::moments_to_host(std::vector<Real>& density_deviation,
+                                            std::vector<Real>& velocity) const
+{
+    const auto n = static_cast<std::size_t>(m_lattice.n_cells());
+    DeviceBuffer<Real> density(n), u(3 * n);
+    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
+    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, density.data(), u.data());
+    density_deviation = density.to_host();
+    velocity = u.to_host();
+}
+
+template <class Real>
 std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
 {
     const auto n = static_cast<std::size_t>(m_lattice.n_cells());

@@ -6,6 +6,7 @@
 #include "capflow/core/device_memory.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/io/checkpoint.hpp"
+#include "capflow/io/snapshot.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -398,6 +399,26 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         fmt::print(log, "diagnostic dump (not restartable): {}/blowup.h5\n", out_dir);
 #endif
     };
+    const long snapshot_interval =
+        scene.run.snapshot_every > 0.0
+            ? std::max(1L, std::lround(scene.run.snapshot_every * u.steps_per_t_star))
+            : 0;
+    std::vector<long> snapshot_steps;
+    std::vector<double> snapshot_times;
+    const std::string snapshot_dir = out_dir + "/snapshots";
+    const auto snapshot = [&] {
+#if defined(CAPFLOW_USE_HDF5)
+        if (root) {
+            std::error_code ignored;
+            std::filesystem::create_directories(snapshot_dir, ignored);
+        }
+        save_snapshot(simulation, scene, snapshot_dir, snapshot_steps, snapshot_times);
+#endif
+    };
+#if !defined(CAPFLOW_USE_HDF5)
+    if (snapshot_interval > 0)
+        throw InputError("run.snapshot_every", "snapshots need a build with HDF5");
+#endif
     stop_requested = 0;
     std::signal(SIGTERM, request_stop);
     std::signal(SIGINT, request_stop);
@@ -409,6 +430,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
             return exit_blow_up;
         }
         write_profile();
+        if (snapshot_interval > 0)
+            snapshot();
     }
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
@@ -432,6 +455,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
             if (checkpoint_interval > 0 && sim.step() % checkpoint_interval == 0 &&
                 sim.step() < u.n_steps)
                 checkpoint();
+            if (snapshot_interval > 0 && sim.step() % snapshot_interval == 0)
+                snapshot();
         }
         memory::synchronize();
         stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
@@ -478,6 +503,12 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     const PeriodComparison cmp = compare_last_period(samples, u);
     const DeviceInfo device = query_device();
 
+#if defined(CAPFLOW_USE_HDF5)
+    if (root) {
+        timeseries.close();
+        io::write_timeseries_h5(out_dir + "/timeseries.csv", out_dir + "/timeseries.h5");
+    }
+#endif
     std::ofstream summary;
     if (root)
         summary.open(out_dir + "/summary.json");

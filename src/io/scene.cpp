@@ -265,6 +265,8 @@ RunScene read_run(SectionReader& r)
     run.progress_every = r.number("progress_every", run.progress_every, 0.0, 1e6, true);
     run.checkpoint_every = r.number("checkpoint_every", 0.0, 0.0, 1e7);
     run.checkpoint_keep = r.integer("checkpoint_keep", run.checkpoint_keep, 1, 1000);
+    run.snapshot_every = r.number("snapshot_every", 0.0, 0.0, 1e7);
+    run.snapshot_stride = r.integer("snapshot_stride", run.snapshot_stride, 1, 64);
     return run;
 }
 

@@ -48,6 +48,8 @@ public:
     const membrane::Membrane& membrane() const { return m_membrane; }
     std::vector<Vec3> positions() const { return m_x.to_host(); }
     std::vector<Vec3> forces() const { return m_force.to_host(); }
+    /// Node velocities of the last step (its first interpolation), for snapshots.
+    std::vector<Vec3> node_velocities() const { return m_k[0].to_host(); }
     /// Restores nodes and the forces of the last step (a restart) and spreads the forces
     /// again, so the force field is the one the checkpointed step left.
     void restore(const std::vector<Vec3>& positions, const std::vector<Vec3>& forces,

@@ -24,4 +24,10 @@ void save_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std::s
 template <class Real>
 void restore_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std::string& path);
 
+/// Writes a snapshot (io/snapshot.hpp) of the fluid, decimated by scene.run.snapshot_stride,
+/// and of the membrane into `folder`; steps and times list the series (this one is added).
+template <class Real>
+void save_snapshot(Simulation<Real>& sim, const io::Scene& scene, const std::string& folder,
+                   std::vector<long>& steps, std::vector<double>& times);
+
 } // namespace capflow::app

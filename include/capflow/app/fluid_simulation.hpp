@@ -83,6 +83,8 @@ public:
     static constexpr long mass_correction_interval = 64;
     /// u (SoA x, y, z) of every local cell (ghost slices included) at the current time.
     std::vector<Real> velocity_to_host() const;
+    /// rho - 1 and u of every local cell (ghosts included), for snapshots.
+    void moments_to_host(std::vector<Real>& density_deviation, std::vector<Real>& velocity) const;
     /// The post-collision populations of this rank's slab, without ghosts (checks).
     std::vector<Real> slab_populations() const;
     /// Restores a state written by slab_populations() at `step` (a restart): the ghosts

@@ -72,6 +72,8 @@ struct RunScene {
     double progress_every = 10.0;  ///< wall-clock seconds between progress lines
     double checkpoint_every = 0.0; ///< in t*; 0: only on a signal
     int checkpoint_keep = 3;       ///< newest checkpoints kept
+    double snapshot_every = 0.0;   ///< in t*; 0: no snapshots
+    int snapshot_stride = 1;       ///< lattice cells between snapshot points (decimation)
 };
 
 struct Scene {
