@@ -1,0 +1,37 @@
+#!/bin/bash
+# A parameter sweep on Slurm: one scene per (Re, Ca, f*) from a template scene, each
+# submitted as its own job of jobscripts/capflow.sbatch (so each member checkpoints and
+# continues on its own).
+#
+#   jobscripts/sweep.sh TEMPLATE.toml SWEEP_DIR "0.2 10 30" "0.05 1.2" "0 0.02 0.2"
+#
+# The template must contain the lines 'Re = ...', 'Ca = ...' and
+# 'pulsation_frequency = ...' (as inputs/paper/fig5_*.toml do); f* = 0 is steady.
+set -euo pipefail
+template=${1:?template scene}
+dir=${2:?sweep folder}
+res=${3:?list of Re}
+cas=${4:?list of Ca}
+freqs=${5:?list of f*}
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$dir"
+n=0
+for re in $res; do
+  for ca in $cas; do
+    for f in $freqs; do
+      name="Re${re}_Ca${ca}_f${f}"
+      sed -e "s/^Re = .*/Re = $re/" -e "s/^Ca = .*/Ca = $ca/" \
+          -e "s/^pulsation_frequency = .*/pulsation_frequency = $f/" "$template" > "$dir/$name.toml"
+      if [[ "$f" == "0" || "$f" == "0.0" ]]; then
+        sed -i "s/^pulsation_amplitude = .*/pulsation_amplitude = 0.0/" "$dir/$name.toml"
+      fi
+      "${CAPFLOW:-build/cuda/src/capflow}" check "$dir/$name.toml" > /dev/null
+      echo "$name" >> "$dir/members.txt"
+      n=$((n + 1))
+    done
+  done
+done
+echo "$n scenes in $dir (each checked with capflow check)"
+for name in $(cat "$dir/members.txt"); do
+  sbatch --job-name="capflow-$name" "$here/capflow.sbatch" "$dir/$name.toml" "$dir/$name"
+done
