@@ -35,6 +35,8 @@ cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_
   -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" > "$out/configure-gpu.log"
 cmake --build build/gpu -j "$jobs" > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
 build/gpu/src/capflow info | tee "$out/info.txt"
+# From here on a failing step is recorded and the batch goes on.
+set +e
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 record "commit" "$commit"
 
