@@ -76,6 +76,20 @@ for ranks in 1 2; do
     --warmup 50 --json "$out/bench-ranks.jsonl" | tee -a "$out/bench-ranks.txt"
 done
 
+step "restart on the GPU: 2N steps against N + restart + N (serial HDF5 here)"
+sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_every = 0.5/' \
+    -e 's/^progress_every = .*/progress_every = 5.0\ncheckpoint_every = 1.0/' "$out/womersley7.toml" > "$out/restart_full.toml"
+sed 's/^t_star_end = 2.0/t_star_end = 1.0/' "$out/restart_full.toml" > "$out/restart_half.toml"
+build/gpu/src/capflow run "$out/restart_full.toml" --out "$out/restart-a" > /dev/null
+mpirun -n 2 build/gpu/src/capflow run "$out/restart_half.toml" --out "$out/restart-b" > /dev/null
+build/gpu/src/capflow run "$out/restart_full.toml" --out "$out/restart-b" --restart latest > /dev/null
+if cmp -s "$out/restart-a/timeseries.csv" "$out/restart-b/timeseries.csv" && \
+   cmp -s "$out/restart-a/profiles.csv" "$out/restart-b/profiles.csv"; then
+  record "GPU restart (2 ranks -> 1 rank)" "timeseries and profiles bitwise equal"
+else
+  record "GPU restart (2 ranks -> 1 rank)" "$($py tools/compare_runs.py "$out/restart-a" "$out/restart-b" --tol 1e-12 | tail -1)"
+fi
+
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
