@@ -100,10 +100,10 @@ rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both --steps 100 --repeats 5 | tee -a "$out/bench.txt"
 
 step "test suite on the GPU"
-if (cd build/gpu && ctest -j 4 --output-on-failure > "$out/ctest-gpu.log" 2>&1); then
+if (cd build/gpu && ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
   record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
 else
   record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
