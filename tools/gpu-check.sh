@@ -100,7 +100,7 @@ rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both --steps 100 --repeats 5 | tee -a "$out/bench.txt"
+build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 
 step "test suite on the GPU"
 if (cd build/gpu && ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
