@@ -56,6 +56,11 @@ if(CAPFLOW_ENABLE_HDF5)
 endif()
 if(CAPFLOW_ENABLE_HDF5)
   find_program(CAPFLOW_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME cli.blow_up
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_blowup.sh $<TARGET_FILE:capflow>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blowup)
+  set_tests_properties(cli.blow_up PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "PASS"
+    FAIL_REGULAR_EXPRESSION "FAIL" ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME cli.snapshots_xdmf
            COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_snapshots.sh $<TARGET_FILE:capflow>
                    ${CAPFLOW_PYTHON} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/snapshots)

@@ -255,6 +255,7 @@ FlowSample FluidSimulation<Real>::sample() const
     };
     double flow = 0.0, error2 = 0.0, exact2 = 0.0, centre = 0.0, centre_exact = 0.0;
     double umax = 0.0;
+    int where[3] = {0, 0, 0};
     long n_centre = 0;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -273,7 +274,14 @@ FlowSample FluidSimulation<Real>::sample() const
                 flow += uz;
                 error2 += ux * ux + uy * uy + (uz - ue) * (uz - ue);
                 exact2 += ue * ue;
-                umax = std::max(umax, std::sqrt(ux * ux + uy * uy + uz * uz));
+                const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
+                // A NaN wins, so that a blow-up is located where it starts.
+                if (!(speed <= umax)) {
+                    umax = std::isnan(umax) ? umax : speed;
+                    where[0] = i;
+                    where[1] = j;
+                    where[2] = m_slabs.local_begin() + k - 1;
+                }
                 if (centre_node || plates_centre) {
                     centre += uz;
                     centre_exact += ue;
@@ -289,7 +297,18 @@ FlowSample FluidSimulation<Real>::sample() const
     centre = sums[3];
     centre_exact = sums[4];
     n_centre = std::lround(sums[5]);
-    umax = m_comm.max(umax);
+    // The largest speed over the ranks, and where it is (NaN counted as the largest).
+    const std::vector<double> all =
+        m_comm.all_gather({std::isnan(umax) ? std::numeric_limits<double>::infinity() : umax,
+                           static_cast<double>(where[0]), static_cast<double>(where[1]),
+                           static_cast<double>(where[2]), std::isnan(umax) ? 1.0 : 0.0});
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < all.size(); r += 5)
+        if (all[r] > all[best])
+            best = r;
+    umax = all[best + 4] > 0.0 ? std::nan("") : all[best];
+    for (int d = 0; d < 3; ++d)
+        s.max_velocity_cell[d] = static_cast<int>(all[best + 1 + d]);
     // Flow rates over the steady exact one; over Vmax times the area where that is 0 or unknown.
     double q0 = m_exact ? m_exact->steady_flow_rate() : 0.0;
     if (q0 == 0.0)

@@ -328,9 +328,10 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         const FlowSample s = sim.sample();
         if (!std::isfinite(s.max_velocity) || s.max_velocity > 0.5) {
             fmt::print(log,
-                       "error: numerical blow-up at step {} (t* = {:.6g}): the largest lattice "
-                       "velocity is {}; the run stops\n",
-                       s.step, s.t_star, s.max_velocity);
+                       "error: numerical blow-up in the fluid at step {} (t* = {:.6g}): lattice "
+                       "velocity {} at cell ({}, {}, {}) (allowed below 0.5); the run stops\n",
+                       s.step, s.t_star, s.max_velocity, s.max_velocity_cell[0],
+                       s.max_velocity_cell[1], s.max_velocity_cell[2]);
             return false;
         }
         if (capsule) {
@@ -390,6 +391,13 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
             io::prune_checkpoints(checkpoint_dir, scene.run.checkpoint_keep);
         fmt::print(log, "checkpoint {} (step {}, t* = {:.6g})\n", path, sim.step(), sim.t_star());
 #endif
+    };
+    const auto healthy = [&] {
+        const FlowSample f = sim.sample();
+        if (!std::isfinite(f.max_velocity) || f.max_velocity > 0.5)
+            return false;
+        return !capsule ||
+               (std::isfinite(capsule->largest_value()) && capsule->nodes_outside() == 0);
     };
     const auto dump_blow_up = [&] {
 #if defined(CAPFLOW_USE_HDF5)
@@ -453,8 +461,14 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
                 stopped = sim.communicator().max(static_cast<double>(stop_requested)) > 0.0;
             }
             if (checkpoint_interval > 0 && sim.step() % checkpoint_interval == 0 &&
-                sim.step() < u.n_steps)
-                checkpoint();
+                sim.step() < u.n_steps) {
+                // Only a healthy state becomes a checkpoint; otherwise the sample below
+                // reports the blow-up and the previous checkpoints stay the good ones.
+                if (healthy())
+                    checkpoint();
+                else
+                    capsule_left = true;
+            }
             if (snapshot_interval > 0 && sim.step() % snapshot_interval == 0)
                 snapshot();
         }

@@ -33,6 +33,7 @@ struct FlowSample {
     double error_norm = 0.0;   ///< |u - u_exact| (discrete L2 over fluid nodes)
     double exact_norm = 0.0;   ///< |u_exact|
     double max_velocity = 0.0; ///< largest |u| on the lattice (blow-up watch)
+    int max_velocity_cell[3] = {0, 0, 0}; ///< where (global i, j, k); NaN counts as largest
 };
 
 /// The u_z profile across the channel: tube azimuthally binned by r, plates along y,
