@@ -40,6 +40,14 @@ set +e
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 record "commit" "$commit"
 
+step "benchmarks"
+bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --json "$out/bench.jsonl")
+rm -f "$out/bench.jsonl"
+"${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
+build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+
 step "CPU and GPU runs of the Womersley scene (fp64)"
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
   | tee "$out/womersley-gpu.log" | tail -2
@@ -93,14 +101,6 @@ fi
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
-
-step "benchmarks"
-bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --json "$out/bench.jsonl")
-rm -f "$out/bench.jsonl"
-"${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 
 step "test suite on the GPU"
 if (cd build/gpu && ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
