@@ -33,7 +33,8 @@ nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --form
 step "configure and build (CUDA sm_90, warnings as errors)"
 cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
   -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" > "$out/configure-gpu.log"
-cmake --build build/gpu -j "$jobs" > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
+# The solver first (the benchmarks need only it), the test binaries before the tests.
+cmake --build build/gpu -j "$jobs" --target capflow > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
 build/gpu/src/capflow info | tee "$out/info.txt"
 # From here on a failing step is recorded and the batch goes on.
 set +e
@@ -103,6 +104,7 @@ build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
 
 step "test suite on the GPU"
+cmake --build build/gpu -j "$jobs" >> "$out/build-gpu.log" 2>&1 || tail -40 "$out/build-gpu.log"
 if (cd build/gpu && ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
   record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
 else
