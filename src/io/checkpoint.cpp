@@ -250,6 +250,36 @@ std::vector<double> read_matrix(hid_t group, const char* name)
     return data;
 }
 
+/// The header, /fluid and the (empty) /fluid/populations with its checksum; returns the
+/// dataset, to be closed by the caller.
+template <class Real>
+hid_t create_checkpoint_layout(hid_t file, const CheckpointHeader& header, std::uint64_t checksum)
+{
+    write_header(file, header);
+    Handle fluid(H5Gcreate2(file, "fluid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                 "create /fluid");
+    const hsize_t dims[4] = {n_q, static_cast<hsize_t>(header.nz), static_cast<hsize_t>(header.ny),
+                             static_cast<hsize_t>(header.nx)};
+    Handle space(H5Screate_simple(4, dims, nullptr), H5Sclose, "create a space");
+    const hid_t dataset = H5Dcreate2(fluid, "populations", file_type<Real>(), space, H5P_DEFAULT,
+                                     H5P_DEFAULT, H5P_DEFAULT);
+    if (dataset >= 0)
+        write_attribute(dataset, "checksum", H5T_NATIVE_UINT64, &checksum);
+    return dataset;
+}
+
+/// /membrane/positions and /membrane/forces (nothing without a capsule); `writer` is the
+/// rank whose data lands (the others take part in the collective calls with no data).
+void write_membrane(hid_t file, const MembraneState& membrane, bool writer, hid_t transfer)
+{
+    if (membrane.positions.empty())
+        return;
+    Handle group(H5Gcreate2(file, "membrane", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                 "create /membrane");
+    write_matrix(group, "positions", membrane.positions, writer, transfer);
+    write_matrix(group, "forces", membrane.forces, writer, transfer);
+}
+
 /// Reads back this rank's slab (and the membrane on rank 0) and compares the checksums.
 template <class Real>
 void verify(const std::string& path, int z_begin, int nz_local, const parallel::Communicator& comm)
@@ -298,38 +328,17 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header,
                         "create " + tmp);
             Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create a transfer list");
             check(H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE), "set collective transfer");
-            write_header(file, header);
-            Handle fluid(H5Gcreate2(file, "fluid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                         "create /fluid");
-            const hsize_t dims[4] = {n_q, static_cast<hsize_t>(header.nz), static_cast<hsize_t>(ny),
-                                     static_cast<hsize_t>(nx)};
-            Handle space(H5Screate_simple(4, dims, nullptr), H5Sclose, "create a space");
-            Handle dataset(H5Dcreate2(fluid, "populations", file_type<Real>(), space, H5P_DEFAULT,
-                                      H5P_DEFAULT, H5P_DEFAULT),
-                           H5Dclose, "create /fluid/populations");
-            write_attribute(dataset, "checksum", H5T_NATIVE_UINT64, &checksum);
+            Handle dataset(create_checkpoint_layout<Real>(file, header, checksum), H5Dclose,
+                           "create /fluid/populations");
             write_slab(dataset, transfer, slab.populations, slab.z_begin, slab.nz_local, ny, nx);
-            if (!membrane.positions.empty()) {
-                Handle group(H5Gcreate2(file, "membrane", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                             H5Gclose, "create /membrane");
-                write_matrix(group, "positions", membrane.positions, comm.is_root(), transfer);
-                write_matrix(group, "forces", membrane.forces, comm.is_root(), transfer);
-            }
+            write_membrane(file, membrane, comm.is_root(), transfer);
 #endif
         } else if (comm.is_root()) {
             // Through rank 0: its own slab, then every other rank's in turn.
             Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
                         "create " + tmp);
-            write_header(file, header);
-            Handle fluid(H5Gcreate2(file, "fluid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                         "create /fluid");
-            const hsize_t dims[4] = {n_q, static_cast<hsize_t>(header.nz), static_cast<hsize_t>(ny),
-                                     static_cast<hsize_t>(nx)};
-            Handle space(H5Screate_simple(4, dims, nullptr), H5Sclose, "create a space");
-            Handle dataset(H5Dcreate2(fluid, "populations", file_type<Real>(), space, H5P_DEFAULT,
-                                      H5P_DEFAULT, H5P_DEFAULT),
-                           H5Dclose, "create /fluid/populations");
-            write_attribute(dataset, "checksum", H5T_NATIVE_UINT64, &checksum);
+            Handle dataset(create_checkpoint_layout<Real>(file, header, checksum), H5Dclose,
+                           "create /fluid/populations");
             write_slab(dataset, H5P_DEFAULT, slab.populations, slab.z_begin, slab.nz_local, ny, nx);
             for (int r = 1; r < comm.size(); ++r) {
                 int extent[2];
@@ -338,12 +347,7 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header,
                 comm.receive(other.data(), other.size() * sizeof(Real), r, tag_slab);
                 write_slab(dataset, H5P_DEFAULT, other, extent[0], extent[1], ny, nx);
             }
-            if (!membrane.positions.empty()) {
-                Handle group(H5Gcreate2(file, "membrane", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                             H5Gclose, "create /membrane");
-                write_matrix(group, "positions", membrane.positions, true, H5P_DEFAULT);
-                write_matrix(group, "forces", membrane.forces, true, H5P_DEFAULT);
-            }
+            write_membrane(file, membrane, true, H5P_DEFAULT);
         } else {
             const int extent[2] = {slab.z_begin, slab.nz_local};
             comm.send(extent, sizeof(extent), 0, tag_slab);

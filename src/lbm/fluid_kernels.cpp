@@ -36,6 +36,28 @@ std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool
            (with_force_field ? "force field" : "uniform force") + ">";
 }
 
+namespace {
+
+/// Moments of a fluid cell with the half-force correction of the uniform force (bx, by,
+/// bz) plus the force field where there is one.
+template <class Real>
+CAPFLOW_HD inline Moments<Real> cell_moments(const Real* f, const LatticeView<Real>& v,
+                                             const Real* force, Real bx, Real by, Real bz,
+                                             Index cell)
+{
+    const Index n = v.n_cells;
+    Real g[n_velocities];
+    pull<RuntimeWallRule>(f, v, cell, g);
+    if (force != nullptr) {
+        bx += force[cell];
+        by += force[n + cell];
+        bz += force[2 * n + cell];
+    }
+    return moments_of(g, bx, by, bz);
+}
+
+} // namespace
+
 template <class Real>
 void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
                      Real* density_deviation, Real* velocity)
@@ -52,15 +74,7 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
             return;
         }
-        Real g[n_velocities];
-        pull<RuntimeWallRule>(f, v, cell, g);
-        Real fx = bx, fy = by, fz = bz;
-        if (force != nullptr) {
-            fx += force[cell];
-            fy += force[n + cell];
-            fz += force[2 * n + cell];
-        }
-        const Moments<Real> m = moments_of(g, fx, fy, fz);
+        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell);
         density_deviation[cell] = m.density_deviation;
         velocity[cell] = m.ux;
         velocity[n + cell] = m.uy;
@@ -93,15 +107,7 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
             return;
         }
-        Real g[n_velocities];
-        pull<RuntimeWallRule>(f, v, cell, g);
-        Real fx = bx, fy = by, fz = bz;
-        if (force != nullptr) {
-            fx += force[cell];
-            fy += force[n + cell];
-            fz += force[2 * n + cell];
-        }
-        const Moments<Real> m = moments_of(g, fx, fy, fz);
+        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell);
         velocity[cell] = m.ux;
         velocity[n + cell] = m.uy;
         velocity[2 * n + cell] = m.uz;

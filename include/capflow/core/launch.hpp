@@ -39,16 +39,14 @@ __global__ void __launch_bounds__(block_size) for_each_kernel(Index n, F f)
         f(i);
 }
 
-template <class T, class F>
-__global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity, F f, T* partial)
+/// Sum of every thread's value over the block, in a fixed tree order (deterministic);
+/// the result is valid in thread 0.
+template <class T>
+__device__ T block_sum(T sum)
 {
     // Raw storage: __shared__ variables cannot have constructors (T may have them).
     __shared__ alignas(T) unsigned char storage[block_size * sizeof(T)];
     T* shared = reinterpret_cast<T*>(storage);
-    T sum = identity;
-    for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
-         i += static_cast<Index>(gridDim.x) * block_size)
-        sum = sum + f(i);
     shared[threadIdx.x] = sum;
     __syncthreads();
     for (int stride = block_size / 2; stride > 0; stride /= 2) {
@@ -56,29 +54,32 @@ __global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity,
             shared[threadIdx.x] = shared[threadIdx.x] + shared[threadIdx.x + stride];
         __syncthreads();
     }
+    return shared[0];
+}
+
+template <class T, class F>
+__global__ void __launch_bounds__(block_size) reduce_kernel(Index n, T identity, F f, T* partial)
+{
+    T sum = identity;
+    for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
+         i += static_cast<Index>(gridDim.x) * block_size)
+        sum = sum + f(i);
+    sum = block_sum(sum);
     if (threadIdx.x == 0)
-        partial[blockIdx.x] = shared[0];
+        partial[blockIdx.x] = sum;
 }
 
 template <class T, class F>
 __global__ void __launch_bounds__(block_size)
     segmented_reduce_kernel(Index segment_length, T identity, F f, T* out)
 {
-    __shared__ alignas(T) unsigned char storage[block_size * sizeof(T)];
-    T* shared = reinterpret_cast<T*>(storage);
     const Index segment = blockIdx.x;
     T sum = identity;
     for (Index i = threadIdx.x; i < segment_length; i += block_size)
         sum = sum + f(segment, i);
-    shared[threadIdx.x] = sum;
-    __syncthreads();
-    for (int stride = block_size / 2; stride > 0; stride /= 2) {
-        if (static_cast<int>(threadIdx.x) < stride)
-            shared[threadIdx.x] = shared[threadIdx.x] + shared[threadIdx.x + stride];
-        __syncthreads();
-    }
+    sum = block_sum(sum);
     if (threadIdx.x == 0)
-        out[segment] = shared[0];
+        out[segment] = sum;
 }
 
 } // namespace detail
