@@ -52,9 +52,9 @@ HaloExchange<Real>::HaloExchange(Communicator& comm, const SlabDecomposition& sl
       m_n_cells(n_slice * (slabs.local_count() + 2))
 {
     const auto face = static_cast<std::size_t>(m_face);
-    m_send_up = DeviceBuffer<Real>(face);
-    m_send_down = DeviceBuffer<Real>(face);
     if (m_slabs.n_ranks > 1) {
+        m_send_up = DeviceBuffer<Real>(face);
+        m_send_down = DeviceBuffer<Real>(face);
         m_from_below = DeviceBuffer<Real>(face);
         m_from_above = DeviceBuffer<Real>(face);
         m_host_send_up.resize(face);
@@ -67,11 +67,11 @@ HaloExchange<Real>::HaloExchange(Communicator& comm, const SlabDecomposition& sl
 template <class Real>
 void HaloExchange<Real>::start(const Real* f)
 {
+    if (m_slabs.n_ranks == 1)
+        return; // finish() copies the faces into the ghosts in one kernel
     const Index nl = m_slabs.local_count();
     pack(f, m_n_cells, m_n_slice, nl, face_velocities(+1), m_send_up.data());
     pack(f, m_n_cells, m_n_slice, 1, face_velocities(-1), m_send_down.data());
-    if (m_slabs.n_ranks == 1)
-        return;
     const std::size_t bytes = static_cast<std::size_t>(m_face) * sizeof(Real);
     m_comm.post_receive(m_host_from_below.data(), bytes, m_slabs.lower(), tag_up);
     m_comm.post_receive(m_host_from_above.data(), bytes, m_slabs.upper(), tag_down);
@@ -86,9 +86,17 @@ void HaloExchange<Real>::finish(Real* f)
 {
     const Index nl = m_slabs.local_count();
     if (m_slabs.n_ranks == 1) {
-        // Periodic ends of a single slab: its own faces fill its ghosts.
-        unpack(m_send_up.data(), m_n_cells, m_n_slice, 0, face_velocities(+1), f);
-        unpack(m_send_down.data(), m_n_cells, m_n_slice, nl + 1, face_velocities(-1), f);
+        // Periodic ends of a single slab: its own faces fill its ghosts, both in one
+        // launch (this is on every step's path).
+        const FaceVelocities up = face_velocities(+1), down = face_velocities(-1);
+        const Index n = m_n_cells, n_slice = m_n_slice;
+        for_each(10 * n_slice, [=] CAPFLOW_HD(Index i) {
+            const Index j = i / n_slice, s = i % n_slice;
+            if (j < 5)
+                f[up.q[j] * n + s] = f[up.q[j] * n + nl * n_slice + s];
+            else
+                f[down.q[j - 5] * n + (nl + 1) * n_slice + s] = f[down.q[j - 5] * n + n_slice + s];
+        });
         return;
     }
     m_comm.wait();
