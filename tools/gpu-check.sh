@@ -4,26 +4,41 @@
 # kernel (benchmarks for docs/performance.md) and runs the accuracy-cost study
 # (docs/accuracy-cost.md). Prints a short table at the end; everything lands in $OUT.
 #
-# Usage (repository root): tools/gpu-check.sh [quick]
+# Usage (repository root): tools/gpu-check.sh [full|quick|studies]
+#   quick: everything but the two accuracy-cost studies; studies: the build and the studies.
 # Headers the machine lacks (toml++) are looked for in .carry/include, and the CPU runs
 # the GPU runs are compared with in .carry/reference (both made by tools/carry.sh).
+# The device tool returns at most 8 files from $OUT: the runs go to a work folder and
+# the text results are packed into $OUT/gpu-check-<mode>.tgz after every step, so that
+# a batch stopped at its time limit still returns what it measured.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=${OUT:-out/gpu-check}
 jobs=${JOBS:-16}
 mode=${1:-full}
+result_dir=${OUT:-out}
+mkdir -p "$result_dir"
+result_dir=$(cd "$result_dir" && pwd)
+out=/tmp/capflow-gpu-check/$mode
+rm -rf "$out"
 mkdir -p "$out"
-out=$(cd "$out" && pwd)
+pack() {
+  tar czf "$result_dir/gpu-check-$mode.tgz" --exclude='*.h5' --exclude='*.xmf' --exclude='*.tmp' \
+    -C "$out" . 2> /dev/null || true
+}
 export PATH=/usr/local/cuda/bin:$PATH
 generator=()
 command -v ninja > /dev/null && generator=(-G Ninja)
 extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib")
 export LD_LIBRARY_PATH="$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
+# The Python that has numpy and h5py (on the GPU machine the one on PATH, on Debian
+# /usr/bin/python3).
 py=python3
-[[ -x /usr/bin/python3 ]] && py=/usr/bin/python3
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c 'import numpy, h5py' 2> /dev/null; then py=$candidate; break; fi
+done
 
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-step() { echo; echo "=== $* ($(date +%T))"; }
+step() { pack; echo; echo "=== $* ($(date +%T))"; }
 summary=()
 record() { summary+=("$(printf '%-44s %s' "$1" "$2")"); }
 
@@ -32,7 +47,8 @@ nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --form
 
 step "configure and build (CUDA sm_90, warnings as errors)"
 cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-  -DCMAKE_COMPILE_WARNING_AS_ERROR=ON "${extra[@]}" > "$out/configure-gpu.log"
+  -DCMAKE_COMPILE_WARNING_AS_ERROR=ON -DCAPFLOW_PYTHON="$(command -v "$py")" "${extra[@]}" \
+  > "$out/configure-gpu.log"
 # The solver first (the benchmarks need only it), the test binaries before the tests.
 cmake --build build/gpu -j "$jobs" --target capflow > "$out/build-gpu.log" 2>&1 || { tail -40 "$out/build-gpu.log"; exit 1; }
 build/gpu/src/capflow info | tee "$out/info.txt"
@@ -40,6 +56,8 @@ build/gpu/src/capflow info | tee "$out/info.txt"
 set +e
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 record "commit" "$commit"
+
+if [[ "$mode" != studies ]]; then
 
 step "benchmarks"
 bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --json "$out/bench.jsonl")
@@ -112,12 +130,14 @@ else
   grep -E "Failed|FAILED|\*\*\*" "$out/ctest-gpu.log" | head -20
 fi
 
+fi
+
 if [[ "$mode" != quick ]]; then
   step "accuracy-cost study"
-  $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy" | tail -40
+  timeout 400 $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy" | tail -40
   record "accuracy-cost study" "$out/accuracy/accuracy_cost.md"
   step "capsule accuracy-cost study"
-  $py tools/capsule_accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/capsule-accuracy"
+  timeout 400 $py tools/capsule_accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/capsule-accuracy"
 fi
 
 step "summary"
@@ -125,3 +145,4 @@ printf '%s\n' "${summary[@]}"
 grep -E "^(specialised|generic)" "$out/bench.txt" || true
 cat "$out/bench-capsule.txt" || true
 cat "$out/bench-ranks.txt" || true
+pack
