@@ -52,7 +52,8 @@ if(CAPFLOW_ENABLE_HDF5)
   endif()
 endif()
 
-add_library(capflow_app app/fluid_simulation.cpp app/run_scene.cpp app/bench.cpp app/info.cpp)
+add_library(capflow_app app/fluid_simulation.cpp app/run_scene.cpp app/bench.cpp app/bench_baseline.cpp
+            app/info.cpp)
 capflow_device_sources(capflow_app app/capsule_stage.cpp)
 target_link_libraries(capflow_app PUBLIC capflow_io capflow_analysis capflow_lbm capflow_membrane
                       capflow_ibm capflow_parallel PRIVATE fmt::fmt)

@@ -3,7 +3,12 @@
 
 Every numeric column of timeseries.csv and profiles.csv is compared; the difference of
 a column is taken relative to that column's largest magnitude, so a flow rate passing
-through zero does not inflate it. Exits 1 if any column differs by more than --tol.
+through zero does not inflate it, but never relative to less than --floor: columns
+that are round-off by construction (the volume error under projection, ~1e-11; a
+centroid coordinate that is zero by symmetry) would otherwise compare noise with
+noise. The default floor, 1e-5, is the smallest level any reported (normalised)
+quantity is asked to meet: the volume-error bound of 1e-3 %. Exits 1 if any column
+differs by more than --tol.
 Standard library only: the GPU machine has no numpy.
 """
 import argparse
@@ -25,6 +30,7 @@ def main():
     parser.add_argument("first")
     parser.add_argument("second")
     parser.add_argument("--tol", type=float, default=1e-10)
+    parser.add_argument("--floor", type=float, default=1e-5)
     parser.add_argument("--files", nargs="+", default=["timeseries.csv", "profiles.csv"])
     args = parser.parse_args()
     worst = 0.0
@@ -35,7 +41,7 @@ def main():
             print(f"{name}: the two runs have different columns or lengths")
             return 1
         for key in a:
-            scale = max(max(abs(v) for v in a[key]), 1e-300)
+            scale = max(max(abs(v) for v in a[key]), args.floor)
             diff = max(abs(x - y) for x, y in zip(a[key], b[key])) / scale
             worst = max(worst, diff)
             print(f"{name:16s} {key:28s} max relative difference {diff:.3e}")

@@ -1,3 +1,4 @@
+#include "capflow/app/bench_baseline.hpp"
 #include "capflow/app/commands.hpp"
 #include "capflow/app/fluid_simulation.hpp"
 #include "capflow/app/simulation.hpp"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 namespace capflow::app {
@@ -108,7 +110,7 @@ double median_per_step(const BenchOptions& o, Work work)
 /// capsule's coupling alone (interpolation, advance, membrane forces, spreading).
 template <class Real>
 int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostream& out,
-                       std::ostream* json)
+                       std::ostream* json, BenchBaseline* baseline)
 {
     Simulation<Real> sim(scene);
     parallel::Communicator& comm = sim.fluid().communicator();
@@ -158,21 +160,32 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                        1e3 * assembly_time(membrane::reorder_nodes(
                                  reference.mesh(), membrane::metis_node_order(reference.mesh()))));
     }
+    const std::string device = query_device().name;
     if (json && comm.is_root())
-        *json << fmt::format("{{\"scene\": \"{}\", \"precision\": \"{}\", \"fluid_cells\": {}, "
-                             "\"ranks\": {}, \"step_s\": {:.6e}, \"fluid_s\": {:.6e}, "
-                             "\"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, \"halo_bytes\": {:.0f}, "
-                             "\"mlups\": {:.2f}}}\n",
-                             scene.name, io::to_string(scene.numerics.precision),
+        *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", \"precision\": \"{}\", "
+                             "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
+                             "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
+                             "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}}}\n",
+                             device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, fluid, capsule, halo,
                              sim.fluid().halo_bytes(), mlups);
-    return exit_done;
+    if (baseline)
+        baseline->compare({{"device", device},
+                           {"scene", scene.name},
+                           {"precision", io::to_string(scene.numerics.precision)},
+                           {"ranks", std::to_string(comm.size())}},
+                          "step_s", step, false, shown);
+    return baseline && baseline->n_regressions() > 0 ? exit_regression : exit_done;
 }
 
 } // namespace
 
 int bench(const BenchOptions& o, std::ostream& out)
 {
+    std::optional<BenchBaseline> baseline;
+    if (!o.check.empty())
+        baseline.emplace(o.check, o.check_tolerance);
+    BenchBaseline* check = baseline ? &*baseline : nullptr;
     if (!o.scene.empty()) {
         const io::Scene scene = io::read_scene(o.scene);
         std::ofstream json;
@@ -181,8 +194,8 @@ int bench(const BenchOptions& o, std::ostream& out)
         if (parallel::Communicator::world().is_root())
             fmt::print(out, "device: {} ({})\n", query_device().name, query_device().backend);
         return scene.numerics.precision == io::Precision::fp32
-                   ? bench_scene_stages<float>(o, scene, out, json ? &json : nullptr)
-                   : bench_scene_stages<double>(o, scene, out, json ? &json : nullptr);
+                   ? bench_scene_stages<float>(o, scene, out, json ? &json : nullptr, check)
+                   : bench_scene_stages<double>(o, scene, out, json ? &json : nullptr, check);
     }
     const DeviceInfo device = query_device();
     std::vector<std::string> precisions;
@@ -226,8 +239,18 @@ int bench(const BenchOptions& o, std::ostream& out)
                     device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
                     r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups, r.bytes_per_update,
                     1e-9 * r.bandwidth, ratio);
+            if (check)
+                check->compare({{"device", device.name},
+                                {"shape", o.shape},
+                                {"diameter", std::to_string(o.diameter)},
+                                {"length", std::to_string(o.length)},
+                                {"collision", o.collision},
+                                {"wall", o.wall},
+                                {"kernel", r.kernel},
+                                {"precision", r.precision}},
+                               "mlups", r.mlups, true, out);
         }
-    return exit_done;
+    return check && check->n_regressions() > 0 ? exit_regression : exit_done;
 }
 
 } // namespace capflow::app

@@ -184,6 +184,7 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
         ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
     slices_around(x, n, support, m_spread_first, m_spread_count);
     ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
+    fluid.set_forced_slices(m_spread_first, m_spread_count);
 }
 
 template <class Real>
@@ -200,6 +201,7 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
     slices_around(m_x.data(), n, ibm::delta_half_width(m_delta), m_spread_first, m_spread_count);
     ibm::spread_forces(m_delta, m_grid, m_x.data(), m_force.data(), n, field);
+    fluid.set_forced_slices(m_spread_first, m_spread_count);
 }
 
 template <class Real>

@@ -57,6 +57,11 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     const bool with_force_field = scene.capsule.has_value();
     m_stream_collide = lbm::select_stream_collide<Real>(n.collision, scene.channel.wall,
                                                         with_force_field, generic_kernel);
+    // Slices outside the capsule's reach skip the force-field read (12 or 24 bytes of
+    // the 164 or 328 a forced cell update moves).
+    m_stream_collide_unforced =
+        lbm::select_stream_collide<Real>(n.collision, scene.channel.wall, false, generic_kernel);
+    m_forced_count = m_channel.nz;
 
     if (scene.flow.drive == io::DriveKind::shear)
         m_stages.push_back("drive: moving walls (U = +-" + std::to_string(m_units.max_velocity) +
@@ -126,16 +131,16 @@ void FluidSimulation<Real>::advance()
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
     const Index nl = m_slabs.local_count();
     if (m_slabs.n_ranks == 1) {
-        m_stream_collide(m_lattice, m_inputs, 1, nl);
+        stream_collide(1, nl);
         m_halo.start(m_lattice.next_populations());
     } else {
         // Faces first, then the interior while the faces travel.
-        m_stream_collide(m_lattice, m_inputs, 1, 1);
+        stream_collide(1, 1);
         if (nl > 1)
-            m_stream_collide(m_lattice, m_inputs, nl, 1);
+            stream_collide(nl, 1);
         m_halo.start(m_lattice.next_populations());
         if (nl > 2)
-            m_stream_collide(m_lattice, m_inputs, 2, nl - 2);
+            stream_collide(2, nl - 2);
     }
     m_halo.finish(m_lattice.next_populations());
     m_lattice.swap();
@@ -143,6 +148,35 @@ void FluidSimulation<Real>::advance()
     if (m_mass_correction && m_step % mass_correction_interval == 0)
         lbm::shift_density(m_lattice,
                            (m_target_mass - total_mass()) / static_cast<double>(n_fluid_cells()));
+}
+
+template <class Real>
+void FluidSimulation<Real>::stream_collide(int first_local, int n_local)
+{
+    // Runs of local slices that are all forced or all unforced, one launch each.
+    const int nz = m_channel.nz, begin = m_slabs.local_begin();
+    const auto forced = [&](int local) {
+        const int g = begin + local - 1;
+        return ((g - m_forced_first) % nz + nz) % nz < m_forced_count;
+    };
+    int run_first = first_local;
+    while (run_first < first_local + n_local) {
+        const bool run_forced = forced(run_first);
+        int run_end = run_first + 1;
+        while (run_end < first_local + n_local && forced(run_end) == run_forced)
+            ++run_end;
+        (run_forced ? m_stream_collide : m_stream_collide_unforced)(m_lattice, m_inputs, run_first,
+                                                                    run_end - run_first);
+        run_first = run_end;
+    }
+}
+
+template <class Real>
+void FluidSimulation<Real>::set_forced_slices(int z_first, int n_z)
+{
+    const int nz = m_channel.nz;
+    m_forced_first = ((z_first % nz) + nz) % nz;
+    m_forced_count = n_z < 0 ? 0 : (n_z > nz ? nz : n_z);
 }
 
 template <class Real>

@@ -12,7 +12,8 @@ namespace capflow::app {
 inline constexpr int exit_done = 0;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_blow_up = 3;
-inline constexpr int exit_signal = 4; ///< stopped by a signal after writing a checkpoint
+inline constexpr int exit_signal = 4;     ///< stopped by a signal after writing a checkpoint
+inline constexpr int exit_regression = 5; ///< bench --check: slower than the baseline
 
 /// Runs the scene and writes timeseries.csv, profiles.csv and summary.json into out_dir.
 /// restart: a checkpoint file, "latest" (the newest in DIR/checkpoints), or empty.
@@ -41,9 +42,14 @@ struct BenchOptions {
     double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
     std::string json;                ///< write results as JSON lines here too
     std::string scene; ///< time the stages of this scene's full step instead (capsule cost)
+    std::string check; ///< compare with this baseline (JSON lines of an earlier --json)
+    /// Allowed loss against the baseline: medians of repeats on one card spread by ~1-2 %,
+    /// so 5 % is a change in the code or the card, not noise.
+    double check_tolerance = 0.05;
 };
 
 /// Times the fused kernel after warm-up; prints MLUPS, bytes per update, bandwidth ratio.
+/// With options.check, returns exit_regression if a result is worse than its baseline.
 int bench(const BenchOptions& options, std::ostream& out);
 
 } // namespace capflow::app

@@ -98,11 +98,16 @@ public:
     void velocity_in_slices(int z_first, int n_z, Real* velocity) const;
     /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
     Real* force_field() { return m_lattice.force_field(); }
+    /// The global slices z_first .. z_first + n_z - 1 (mod nz) outside which the force
+    /// field is zero: only they read it in the fused step (all slices until set).
+    void set_forced_slices(int z_first, int n_z);
     /// Uniform body force along z at a step (the drive).
     double body_force_z(long step) const;
 
 private:
     double total_mass() const;
+    /// The fused step over local slices first_local .. first_local + n_local - 1.
+    void stream_collide(int first_local, int n_local);
 
     parallel::Communicator m_comm;
     io::Scene m_scene;
@@ -115,7 +120,9 @@ private:
     lbm::Lattice<Real> m_lattice;
     parallel::HaloExchange<Real> m_halo;
     lbm::StepInputs<Real> m_inputs;
-    lbm::StreamCollideFn<Real> m_stream_collide;
+    lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
+    lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it
+    int m_forced_first = 0, m_forced_count = 0;
     std::vector<std::string> m_stages;
     bool m_mass_correction = false;
     double m_target_mass = 0.0; ///< total rho - 1 over fluid cells held by the correction
