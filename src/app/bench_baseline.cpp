@@ -87,7 +87,7 @@ BenchBaseline::BenchBaseline(const std::string& path, double tolerance) : m_tole
             m_records.push_back(parse_bench_record(line));
 }
 
-bool BenchBaseline::compare(const BenchRecord& key, const std::string& metric, double measured,
+bool BenchBaseline::compare(const BenchKey& key, const std::string& metric, double measured,
                             bool higher_is_better, std::ostream& out)
 {
     const BenchRecord* match = nullptr;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 using capflow::app::BenchBaseline;
+using capflow::app::BenchKey;
 using capflow::app::BenchRecord;
 using capflow::app::parse_bench_record;
 
@@ -26,10 +27,10 @@ std::string write_baseline()
     return path;
 }
 
-const BenchRecord h100_key{{"device", "NVIDIA H100 80GB HBM3"},
-                           {"diameter", "80"},
-                           {"kernel", "specialised"},
-                           {"precision", "fp32"}};
+const BenchKey h100_key{{"device", "NVIDIA H100 80GB HBM3"},
+                        {"diameter", "80"},
+                        {"kernel", "specialised"},
+                        {"precision", "fp32"}};
 
 } // namespace
 
@@ -72,11 +73,11 @@ TEST(BenchBaseline, AnotherCardOrConfigurationHasNoBaselineAndPasses)
 {
     BenchBaseline baseline(write_baseline(), 0.05);
     std::ostringstream log;
-    BenchRecord other = h100_key;
-    other["precision"] = "fp64";
+    BenchKey other = h100_key;
+    other[3].second = "fp64";
     EXPECT_TRUE(baseline.compare(other, "mlups", 1.0, true, log));
     other = h100_key;
-    other["device"] = "NVIDIA A100";
+    other[0].second = "NVIDIA A100";
     EXPECT_TRUE(baseline.compare(other, "mlups", 1.0, true, log));
     EXPECT_EQ(baseline.n_regressions(), 0);
     EXPECT_NE(log.str().find("no baseline entry"), std::string::npos);

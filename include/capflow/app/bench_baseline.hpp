@@ -6,12 +6,15 @@
 #include <map>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace capflow::app {
 
 /// The flat fields of one JSON line of `capflow bench --json`, values as text.
 using BenchRecord = std::map<std::string, std::string>;
+/// The fields that identify a configuration (card, lattice, kernel, ...), in print order.
+using BenchKey = std::vector<std::pair<std::string, std::string>>;
 
 /// Parses one flat JSON object ({"key": "text", "key": 1.5, ...}); throws Error on
 /// anything else (nesting, a missing colon, an unterminated string).
@@ -27,7 +30,7 @@ public:
     /// throughput (MLUPS), lower for times. Prints one line; returns false if the new
     /// value is worse than the baseline by more than the tolerance. No matching record
     /// is reported and passes: a new card or configuration has no baseline yet.
-    bool compare(const BenchRecord& key, const std::string& metric, double measured,
+    bool compare(const BenchKey& key, const std::string& metric, double measured,
                  bool higher_is_better, std::ostream& out);
 
     /// Comparisons that were worse than the tolerance allows.

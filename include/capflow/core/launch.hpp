@@ -82,6 +82,27 @@ __global__ void __launch_bounds__(block_size)
         out[segment] = sum;
 }
 
+/// Device memory for the partial sums of reductions, grown on demand and kept: a
+/// reduction then costs no allocation (cudaMalloc and cudaFree synchronise the device,
+/// tens of microseconds each, more than a capsule-sized reduction itself).
+template <class T>
+T* reduction_scratch(Index n)
+{
+    static DeviceBuffer<T> buffer;
+    if (buffer.size() < static_cast<std::size_t>(n))
+        buffer = DeviceBuffer<T>(static_cast<std::size_t>(n));
+    return buffer.data();
+}
+
+/// n values of a device array to the host.
+template <class T>
+std::vector<T> scratch_to_host(const T* device, Index n)
+{
+    std::vector<T> host(static_cast<std::size_t>(n));
+    memory::copy_to_host(host.data(), device, host.size() * sizeof(T));
+    return host;
+}
+
 } // namespace detail
 
 /// One sum per segment, f(segment, i) for i < segment_length, in an order that depends
@@ -91,11 +112,11 @@ std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identi
 {
     if (n_segments <= 0)
         return {};
-    DeviceBuffer<T> out(static_cast<std::size_t>(n_segments));
+    T* out = detail::reduction_scratch<T>(n_segments);
     detail::segmented_reduce_kernel<<<static_cast<unsigned>(n_segments), detail::block_size>>>(
-        segment_length, identity, f, out.data());
+        segment_length, identity, f, out);
     CAPFLOW_CHECK_LAUNCH();
-    return out.to_host();
+    return detail::scratch_to_host(out, n_segments);
 }
 
 template <class F>
@@ -116,11 +137,11 @@ T reduce(Index n, T identity, F f)
     Index n_blocks = (n + detail::block_size - 1) / detail::block_size;
     if (n_blocks > detail::max_reduce_blocks)
         n_blocks = detail::max_reduce_blocks;
-    DeviceBuffer<T> partial(static_cast<std::size_t>(n_blocks));
+    T* partial = detail::reduction_scratch<T>(n_blocks);
     detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(n, identity, f,
-                                                                                   partial.data());
+                                                                                   partial);
     CAPFLOW_CHECK_LAUNCH();
-    const std::vector<T> host = partial.to_host();
+    const std::vector<T> host = detail::scratch_to_host(partial, n_blocks);
     T sum = identity;
     for (const T& value : host)
         sum = sum + value;
