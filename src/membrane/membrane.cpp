@@ -60,6 +60,7 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
     m_triangle_force = DeviceBuffer<Vec3>(3 * m_mesh.triangles.size());
     m_hinge_force = DeviceBuffer<Vec3>(4 * hinges.size());
     m_volume_gradient = DeviceBuffer<Vec3>(m_mesh.nodes.size());
+    m_projection_sums = DeviceBuffer<double>(2);
 }
 
 void Membrane::project_volume(Vec3* x)
@@ -76,10 +77,22 @@ void Membrane::project_volume(Vec3* x)
         }
         gradient[i] = (1.0 / 6.0) * g;
     });
-    const double norm2 =
-        reduce(n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return dot(gradient[i], gradient[i]); });
-    const double step = (m_reference_volume - volume(x)) / norm2;
-    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) { x[i] += step * gradient[i]; });
+    // |dV/dx|^2 and 6 V stay on the device: the projection costs no host round trip.
+    double* norm2 = m_projection_sums.data();
+    double* six_volume = norm2 + 1;
+    reduce_into(
+        n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return dot(gradient[i], gradient[i]); }, norm2);
+    reduce_into(
+        n_triangles(), 0.0,
+        [=] CAPFLOW_HD(Index t) {
+            return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
+        },
+        six_volume);
+    const double v0 = m_reference_volume;
+    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+        const double step = (v0 - *six_volume / 6.0) / *norm2;
+        x[i] += step * gradient[i];
+    });
 }
 
 void Membrane::compute_forces(const Vec3* x, Vec3* force)

@@ -82,6 +82,19 @@ __global__ void __launch_bounds__(block_size)
         out[segment] = sum;
 }
 
+/// Sums n partial sums in one block, in a fixed order, into *result.
+template <class T>
+__global__ void __launch_bounds__(block_size)
+    sum_partials_kernel(Index n, T identity, const T* partial, T* result)
+{
+    T sum = identity;
+    for (Index i = threadIdx.x; i < n; i += block_size)
+        sum = sum + partial[i];
+    sum = block_sum(sum);
+    if (threadIdx.x == 0)
+        *result = sum;
+}
+
 /// Device memory for the partial sums of reductions, grown on demand and kept: a
 /// reduction then costs no allocation (cudaMalloc and cudaFree synchronise the device,
 /// tens of microseconds each, more than a capsule-sized reduction itself).
@@ -148,6 +161,24 @@ T reduce(Index n, T identity, F f)
     return sum;
 }
 
+/// The sum of reduce(n, identity, f) written to *result, a backend scalar, without a
+/// return to the host: kernels that read it next stay queued behind it.
+template <class T, class F>
+void reduce_into(Index n, T identity, F f, T* result)
+{
+    Index n_blocks = (n + detail::block_size - 1) / detail::block_size;
+    if (n_blocks > detail::max_reduce_blocks)
+        n_blocks = detail::max_reduce_blocks;
+    if (n_blocks < 1)
+        n_blocks = 1;
+    T* partial = detail::reduction_scratch<T>(n_blocks);
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(n, identity, f,
+                                                                                   partial);
+    CAPFLOW_CHECK_LAUNCH();
+    detail::sum_partials_kernel<<<1, detail::block_size>>>(n_blocks, identity, partial, result);
+    CAPFLOW_CHECK_LAUNCH();
+}
+
 #else
 
 template <class F>
@@ -193,6 +224,13 @@ T reduce(Index n, T identity, F f)
     for (const T& value : partial)
         sum = sum + value;
     return sum;
+}
+
+/// The sum of reduce(n, identity, f) written to *result, a backend scalar.
+template <class T, class F>
+void reduce_into(Index n, T identity, F f, T* result)
+{
+    *result = reduce(n, identity, f);
 }
 
 #endif

@@ -68,9 +68,10 @@ private:
     DeviceBuffer<double> m_theta0; ///< spontaneous angle per hinge
     DeviceBuffer<int> m_triangle_offset, m_triangle_entries;
     DeviceBuffer<int> m_hinge_offset, m_hinge_entries;
-    DeviceBuffer<Vec3> m_triangle_force;  ///< 3 per triangle (slot order)
-    DeviceBuffer<Vec3> m_hinge_force;     ///< 4 per hinge
-    DeviceBuffer<Vec3> m_volume_gradient; ///< per node
+    DeviceBuffer<Vec3> m_triangle_force;    ///< 3 per triangle (slot order)
+    DeviceBuffer<Vec3> m_hinge_force;       ///< 4 per hinge
+    DeviceBuffer<Vec3> m_volume_gradient;   ///< per node
+    DeviceBuffer<double> m_projection_sums; ///< |dV/dx|^2 and 6 V of project_volume
 };
 
 } // namespace capflow::membrane
