@@ -142,9 +142,10 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
 {
     const Index n = m_membrane.n_nodes();
     const double support = ibm::delta_half_width(m_delta);
-    // Velocity where the stencils of this step can reach: the nodes move less than a
-    // cell per step (lattice velocities < 0.2), so one cell of padding covers RK4's
-    // trial positions.
+    // The slices the stencils of this step can reach: the nodes move less than a cell
+    // per step (lattice velocities < 0.2), so one cell of padding covers RK4's trial
+    // positions and the spreading from the new positions. One reduction (one host
+    // round trip) serves the interpolation, the clearing and the spreading.
     int first = 0, count = 0;
     slices_around(m_x.data(), n, support + 1.0, first, count);
     fluid.velocity_in_slices(first, count, m_velocity.data());
@@ -182,7 +183,8 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     Real* field = fluid.force_field();
     if (m_spread_count > 0)
         ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
-    slices_around(x, n, support, m_spread_first, m_spread_count);
+    m_spread_first = first;
+    m_spread_count = count;
     ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
     fluid.set_forced_slices(m_spread_first, m_spread_count);
 }
