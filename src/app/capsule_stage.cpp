@@ -35,21 +35,48 @@ membrane::MembraneParameters parameters_of(const io::CapsuleScene& c, const io::
     return p;
 }
 
-/// The slices [first, first + count) that hold every node's z, padded by `pad` cells.
-void slices_around(const Vec3* x, Index n, double pad, int& first, int& count)
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+/// The slices [first, first + count) that hold every z of r, padded by `pad` cells.
+void padded_slices(const ZRange& r, double pad, int& first, int& count)
 {
-    const double inf = std::numeric_limits<double>::infinity();
-    const ZRange r = reduce(n, ZRange{inf, -inf}, [=] CAPFLOW_HD(Index i) {
-        return ZRange{x[i].z, x[i].z};
-    });
     first = static_cast<int>(std::floor(r.low - pad));
     count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
+}
+
+/// The same for the nodes x, reduced now.
+void slices_around(const Vec3* x, Index n, double pad, int& first, int& count)
+{
+    padded_slices(reduce(n, ZRange{infinity, -infinity},
+                         [=] CAPFLOW_HD(Index i) {
+                             return ZRange{x[i].z, x[i].z};
+                         }),
+                  pad, first, count);
 }
 
 /// y = x + s k over n nodes.
 void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
 {
     for_each(n, [=] CAPFLOW_HD(Index i) { y[i] = x[i] + s * k[i]; });
+}
+
+} // namespace
+
+struct PendingZRange {
+    PendingSum<ZRange> sum;
+};
+
+template <class Real>
+CapsuleStage<Real>::~CapsuleStage() = default;
+
+namespace {
+
+/// Queues the reduction of the nodes' z range that the next advance() reads.
+void start_z_range(PendingZRange& range, const Vec3* x, Index n)
+{
+    range.sum.start(n, ZRange{infinity, -infinity}, [=] CAPFLOW_HD(Index i) {
+        return ZRange{x[i].z, x[i].z};
+    });
 }
 
 } // namespace
@@ -80,6 +107,8 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
     for (Vec3& v : x)
         v += centre;
     m_x = DeviceBuffer<Vec3>(x);
+    m_z_range = std::make_unique<PendingZRange>();
+    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
     m_force = DeviceBuffer<Vec3>(n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
@@ -146,8 +175,10 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     // per step (lattice velocities < 0.2), so one cell of padding covers RK4's trial
     // positions and the spreading from the new positions. One reduction (one host
     // round trip) serves the interpolation, the clearing and the spreading.
+    // The range was reduced at the end of the last step (or at setup): the host waits
+    // here only for that, while the fluid step queued behind it runs.
     int first = 0, count = 0;
-    slices_around(m_x.data(), n, support + 1.0, first, count);
+    padded_slices(m_z_range->sum.value(), support + 1.0, first, count);
     fluid.velocity_in_slices(first, count, m_velocity.data());
 
     Vec3* x = m_x.data();
@@ -187,6 +218,7 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     m_spread_count = count;
     ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
     fluid.set_forced_slices(m_spread_first, m_spread_count);
+    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
 }
 
 template <class Real>
@@ -204,6 +236,7 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     slices_around(m_x.data(), n, ibm::delta_half_width(m_delta), m_spread_first, m_spread_count);
     ibm::spread_forces(m_delta, m_grid, m_x.data(), m_force.data(), n, field);
     fluid.set_forced_slices(m_spread_first, m_spread_count);
+    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
 }
 
 template <class Real>

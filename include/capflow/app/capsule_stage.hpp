@@ -13,6 +13,7 @@
 #include "capflow/ibm/coupling.hpp"
 #include "capflow/membrane/membrane.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,17 @@ struct CapsuleSample {
     double volume_error = 0.0, area_error = 0.0; ///< relative to the reference shape
 };
 
+/// The z range of the nodes, reduced at the end of a step and read at the next
+/// (defined where the backend is known).
+struct PendingZRange;
+
 template <class Real>
 class CapsuleStage {
 public:
     CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& fluid);
+    ~CapsuleStage();
+    CapsuleStage(const CapsuleStage&) = delete;
+    CapsuleStage& operator=(const CapsuleStage&) = delete;
 
     /// The coupling part of one step; call before fluid.advance().
     void advance(FluidSimulation<Real>& fluid);
@@ -74,6 +82,7 @@ private:
     DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
     DeviceBuffer<Real> m_velocity; ///< 3 n_cells, valid only in the slab being used
     int m_spread_first = 0, m_spread_count = 0;
+    std::unique_ptr<PendingZRange> m_z_range;
     std::vector<std::string> m_stages;
 };
 

@@ -161,6 +161,49 @@ T reduce(Index n, T identity, F f)
     return sum;
 }
 
+/// A reduction the host collects later: start() queues it, and the copy of its result
+/// into pinned host memory, behind the work already queued; value() waits for both.
+/// Work the host queues in between keeps the device busy while the host waits, so a
+/// per-step reduction whose result is needed only at the next step costs no idle gap.
+template <class T>
+class PendingSum {
+public:
+    PendingSum()
+    {
+        m_device = reduction_result();
+        CAPFLOW_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&m_host), sizeof(T)));
+        CAPFLOW_CUDA_CHECK(cudaEventCreateWithFlags(&m_done, cudaEventDisableTiming));
+    }
+    ~PendingSum()
+    {
+        cudaFreeHost(m_host);
+        cudaEventDestroy(m_done);
+        cudaFree(m_device);
+    }
+    PendingSum(const PendingSum&) = delete;
+    PendingSum& operator=(const PendingSum&) = delete;
+
+    template <class F>
+    void start(Index n, T identity, F f);
+    /// The sum of the last start(); waits for it.
+    T value() const
+    {
+        CAPFLOW_CUDA_CHECK(cudaEventSynchronize(m_done));
+        return *m_host;
+    }
+
+private:
+    static T* reduction_result()
+    {
+        void* p = nullptr;
+        CAPFLOW_CUDA_CHECK(cudaMalloc(&p, sizeof(T)));
+        return static_cast<T*>(p);
+    }
+    T* m_device = nullptr;
+    T* m_host = nullptr;
+    cudaEvent_t m_done{};
+};
+
 /// The sum of reduce(n, identity, f) written to *result, a backend scalar, without a
 /// return to the host: kernels that read it next stay queued behind it.
 template <class T, class F>
@@ -177,6 +220,15 @@ void reduce_into(Index n, T identity, F f, T* result)
     CAPFLOW_CHECK_LAUNCH();
     detail::sum_partials_kernel<<<1, detail::block_size>>>(n_blocks, identity, partial, result);
     CAPFLOW_CHECK_LAUNCH();
+}
+
+template <class T>
+template <class F>
+void PendingSum<T>::start(Index n, T identity, F f)
+{
+    reduce_into(n, identity, f, m_device);
+    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(m_host, m_device, sizeof(T), cudaMemcpyDeviceToHost));
+    CAPFLOW_CUDA_CHECK(cudaEventRecord(m_done));
 }
 
 #else
@@ -232,6 +284,22 @@ void reduce_into(Index n, T identity, F f, T* result)
 {
     *result = reduce(n, identity, f);
 }
+
+/// A reduction the host collects later (the CUDA backend queues it); here it is
+/// computed at start().
+template <class T>
+class PendingSum {
+public:
+    template <class F>
+    void start(Index n, T identity, F f)
+    {
+        m_value = reduce(n, identity, f);
+    }
+    T value() const { return m_value; }
+
+private:
+    T m_value{};
+};
 
 #endif
 
