@@ -65,7 +65,7 @@ rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 
 step "CPU and GPU runs of the Womersley scene (fp64)"
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
@@ -123,7 +123,7 @@ record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.j
 
 step "test suite on the GPU"
 cmake --build build/gpu -j "$jobs" >> "$out/build-gpu.log" 2>&1 || tail -40 "$out/build-gpu.log"
-if (cd build/gpu && ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
+if (cd build/gpu && timeout 300 ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
   record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
 else
   record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
