@@ -66,7 +66,7 @@ if(CAPFLOW_ENABLE_HDF5)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_snapshots.sh $<TARGET_FILE:capflow>
                    ${CAPFLOW_PYTHON} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/snapshots)
   set_tests_properties(cli.snapshots_xdmf PROPERTIES LABELS unit
-    PASS_REGULAR_EXPRESSION "XDMF OK.*timeseries.h5 OK" ENVIRONMENT "OMP_NUM_THREADS=1")
+    PASS_REGULAR_EXPRESSION "XDMF OK.*timeseries.h5 OK.*mid-planes OK" ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 add_test(NAME cli.check_demo COMMAND capflow check ${PROJECT_SOURCE_DIR}/inputs/demo.toml)
 set_tests_properties(cli.check_demo PROPERTIES LABELS unit

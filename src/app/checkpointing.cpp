@@ -125,6 +125,41 @@ void restore_checkpoint(Simulation<Real>& sim, const io::Scene& scene, const std
     }
 }
 
+namespace {
+
+/// Rank 0 receives every rank's `local` (n_units units of unit_size floats each), in rank
+/// order: the slabs in z order. Returns the concatenation on rank 0, nothing elsewhere.
+std::vector<float> gather_slabs(parallel::Communicator& comm, const std::vector<float>& local,
+                                int n_units, std::size_t unit_size, int tag)
+{
+    if (!comm.is_root()) {
+        comm.send(&n_units, sizeof(int), 0, tag);
+        comm.send(local.data(), local.size() * sizeof(float), 0, tag);
+        return {};
+    }
+    std::vector<float> all = local;
+    for (int r = 1; r < comm.size(); ++r) {
+        int units = 0;
+        comm.receive(&units, sizeof(int), r, tag);
+        std::vector<float> part(static_cast<std::size_t>(units) * unit_size);
+        comm.receive(part.data(), part.size() * sizeof(float), r, tag);
+        all.insert(all.end(), part.begin(), part.end());
+    }
+    return all;
+}
+
+/// Splits points of (rho, ux, uy, uz) into the density and velocity arrays.
+void split_points(const std::vector<float>& points, std::vector<float>& density,
+                  std::vector<float>& velocity)
+{
+    for (std::size_t p = 0; p + 3 < points.size(); p += 4) {
+        density.push_back(points[p]);
+        velocity.insert(velocity.end(), {points[p + 1], points[p + 2], points[p + 3]});
+    }
+}
+
+} // namespace
+
 template <class Real>
 void save_snapshot(Simulation<Real>& sim, const io::Scene& scene, const std::string& folder,
                    std::vector<long>& steps, std::vector<double>& times)
@@ -153,31 +188,48 @@ void save_snapshot(Simulation<Real>& sim, const io::Scene& scene, const std::str
                               static_cast<float>(u[n + c]), static_cast<float>(u[2 * n + c])});
             }
     }
+    // The planes through the axis at full resolution: the mean of the two cell planes
+    // around it where it lies between them (an even number of cells across).
+    std::vector<float> plane_x, plane_y; // per slice: ny (resp. nx) points of rho, u
+    if (scene.run.snapshot_midplanes)
+        for (int k = 1; k <= nl; ++k) {
+            const auto point = [&](std::vector<float>& out, int i0, int j0, int i1, int j1) {
+                const std::size_t a = (static_cast<std::size_t>(k) * ny + j0) * nx + i0;
+                const std::size_t b = (static_cast<std::size_t>(k) * ny + j1) * nx + i1;
+                out.insert(out.end(), {static_cast<float>(1.0 + 0.5 * (rho[a] + rho[b])),
+                                       static_cast<float>(0.5 * (u[a] + u[b])),
+                                       static_cast<float>(0.5 * (u[n + a] + u[n + b])),
+                                       static_cast<float>(0.5 * (u[2 * n + a] + u[2 * n + b]))});
+            };
+            for (int j = 0; j < ny; ++j)
+                point(plane_x, (nx - 1) / 2, j, nx / 2, j);
+            for (int i = 0; i < nx; ++i)
+                point(plane_y, i, (ny - 1) / 2, i, ny / 2);
+        }
     steps.push_back(fluid.step());
     times.push_back(fluid.t_star());
     // Rank 0 collects the slabs in z order and writes.
-    const int tag = 41;
-    if (!comm.is_root()) {
-        comm.send(&local_slices, sizeof(int), 0, tag);
-        comm.send(local.data(), local.size() * sizeof(float), 0, tag);
+    const std::vector<float> all =
+        gather_slabs(comm, local, local_slices, static_cast<std::size_t>(px) * py * 4, 41);
+    std::vector<float> all_x, all_y;
+    if (scene.run.snapshot_midplanes) {
+        all_x = gather_slabs(comm, plane_x, nl, static_cast<std::size_t>(ny) * 4, 42);
+        all_y = gather_slabs(comm, plane_y, nl, static_cast<std::size_t>(nx) * 4, 43);
+    }
+    if (!comm.is_root())
         return;
-    }
-    std::vector<float> all = local;
-    for (int r = 1; r < comm.size(); ++r) {
-        int slices = 0;
-        comm.receive(&slices, sizeof(int), r, tag);
-        std::vector<float> part(static_cast<std::size_t>(slices) * px * py * 4);
-        comm.receive(part.data(), part.size() * sizeof(float), r, tag);
-        all.insert(all.end(), part.begin(), part.end());
-    }
     io::FluidSnapshot f;
     f.nx = px;
     f.ny = py;
     f.nz = (nz + stride - 1) / stride;
     f.stride = stride;
-    for (std::size_t p = 0; p + 3 < all.size(); p += 4) {
-        f.density.push_back(all[p]);
-        f.velocity.insert(f.velocity.end(), {all[p + 1], all[p + 2], all[p + 3]});
+    split_points(all, f.density, f.velocity);
+    if (scene.run.snapshot_midplanes) {
+        io::FluidPlane x_plane{'x', 0.5 * (nx - 1), ny, nz, {}, {}};
+        io::FluidPlane y_plane{'y', 0.5 * (ny - 1), nx, nz, {}, {}};
+        split_points(all_x, x_plane.density, x_plane.velocity);
+        split_points(all_y, y_plane.density, y_plane.velocity);
+        f.midplanes = {x_plane, y_plane};
     }
     io::MembraneSnapshot m;
     const CapsuleStage<Real>* capsule = sim.capsule();

@@ -267,6 +267,7 @@ RunScene read_run(SectionReader& r)
     run.checkpoint_keep = r.integer("checkpoint_keep", run.checkpoint_keep, 1, 1000);
     run.snapshot_every = r.number("snapshot_every", 0.0, 0.0, 1e7);
     run.snapshot_stride = r.integer("snapshot_stride", run.snapshot_stride, 1, 64);
+    run.snapshot_midplanes = r.boolean("snapshot_midplanes", run.snapshot_midplanes);
     return run;
 }
 

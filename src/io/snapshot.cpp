@@ -65,6 +65,43 @@ void write_fluid_xdmf(const std::string& folder, const FluidSnapshot& f,
     std::ofstream(folder + "/fluid.xdmf") << x.str();
 }
 
+/// One XDMF series for a mid-plane: a 3DCoRectMesh one point thick along its normal
+/// (dimensions and origin in z, y, x order).
+void write_plane_xdmf(const std::string& folder, const FluidPlane& p,
+                      const std::vector<long>& steps, const std::vector<double>& times)
+{
+    const std::string name = std::string("midplane_") + p.normal;
+    const int ny = p.normal == 'x' ? p.n_across : 1, nx = p.normal == 'x' ? 1 : p.n_across;
+    const double ox = p.normal == 'x' ? p.position : 0.0, oy = p.normal == 'x' ? 0.0 : p.position;
+    std::ostringstream x;
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      << fmt::format("<Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+                     name);
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+        const std::string file = snapshot_name(steps[i]);
+        x << fmt::format("<Grid Name=\"step {}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n",
+                         steps[i], times[i]);
+        x << fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n",
+                         p.nz, ny, nx);
+        x << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+          << fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 {} "
+                         "{}</DataItem>\n",
+                         oy, ox)
+          << "<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">1 1 1</DataItem>\n"
+          << "</Geometry>\n";
+        x << fmt::format("<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
+                         "<DataItem Dimensions=\"{} {} {} 3\" NumberType=\"Float\" Precision=\"4\" "
+                         "Format=\"HDF\">{}:/{}/velocity</DataItem>\n</Attribute>\n",
+                         p.nz, ny, nx, file, name);
+        x << fmt::format("<Attribute Name=\"density\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                         "<DataItem Dimensions=\"{} {} {}\" NumberType=\"Float\" Precision=\"4\" "
+                         "Format=\"HDF\">{}:/{}/density</DataItem>\n</Attribute>\n</Grid>\n",
+                         p.nz, ny, nx, file, name);
+    }
+    x << "</Grid>\n</Domain>\n</Xdmf>\n";
+    std::ofstream(folder + "/" + name + ".xdmf") << x.str();
+}
+
 void write_membrane_xdmf(const std::string& folder, const MembraneSnapshot& m,
                          const std::vector<long>& steps, const std::vector<double>& times)
 {
@@ -116,6 +153,15 @@ void write_snapshot(const std::string& folder, long step, double t_star, const F
                       fluid.velocity.data());
         write_dataset(file, "fluid/density", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {nz, ny, nx},
                       fluid.density.data());
+        for (const FluidPlane& p : fluid.midplanes) {
+            const std::string name = std::string("midplane_") + p.normal;
+            const auto pz = static_cast<hsize_t>(p.nz), pn = static_cast<hsize_t>(p.n_across);
+            const hsize_t py = p.normal == 'x' ? pn : 1, px = p.normal == 'x' ? 1 : pn;
+            write_dataset(file, name + "/velocity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+                          {pz, py, px, 3}, p.velocity.data());
+            write_dataset(file, name + "/density", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {pz, py, px},
+                          p.density.data());
+        }
         if (membrane) {
             const hsize_t n = membrane->points.size() / 3, t = membrane->triangles.size() / 3;
             write_dataset(file, "membrane/points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3},
@@ -144,6 +190,8 @@ void write_snapshot(const std::string& folder, long step, double t_star, const F
     }
     H5Fclose(file);
     write_fluid_xdmf(folder, fluid, steps, times);
+    for (const FluidPlane& p : fluid.midplanes)
+        write_plane_xdmf(folder, p, steps, times);
     if (membrane)
         write_membrane_xdmf(folder, *membrane, steps, times);
 }

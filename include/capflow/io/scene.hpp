@@ -67,13 +67,14 @@ struct NumericsScene {
 
 struct RunScene {
     double t_star_end = 10.0;
-    double sample_every = 0.1;     ///< in t*
-    double profile_every = 1.0;    ///< in t*
-    double progress_every = 10.0;  ///< wall-clock seconds between progress lines
-    double checkpoint_every = 0.0; ///< in t*; 0: only on a signal
-    int checkpoint_keep = 3;       ///< newest checkpoints kept
-    double snapshot_every = 0.0;   ///< in t*; 0: no snapshots
-    int snapshot_stride = 1;       ///< lattice cells between snapshot points (decimation)
+    double sample_every = 0.1;       ///< in t*
+    double profile_every = 1.0;      ///< in t*
+    double progress_every = 10.0;    ///< wall-clock seconds between progress lines
+    double checkpoint_every = 0.0;   ///< in t*; 0: only on a signal
+    int checkpoint_keep = 3;         ///< newest checkpoints kept
+    double snapshot_every = 0.0;     ///< in t*; 0: no snapshots
+    int snapshot_stride = 1;         ///< lattice cells between snapshot points (decimation)
+    bool snapshot_midplanes = false; ///< also the two full-resolution planes through the axis
 };
 
 struct Scene {

@@ -9,11 +9,23 @@
 
 namespace capflow::io {
 
+/// A full-resolution plane through the channel axis, along z: the y-z plane (normal x)
+/// or the x-z plane (normal y). Where the axis lies between two cell planes (an even
+/// number of cells across) the values are the mean of the two: the plane at the axis.
+struct FluidPlane {
+    char normal = 'x';           ///< 'x': points (y, z); 'y': points (x, z)
+    double position = 0.0;       ///< the plane's coordinate along its normal (lattice)
+    int n_across = 0, nz = 0;    ///< points across (ny or nx) and along z
+    std::vector<float> velocity; ///< [nz][n_across][3]
+    std::vector<float> density;  ///< [nz][n_across]
+};
+
 struct FluidSnapshot {
-    int nx = 0, ny = 0, nz = 0;  ///< points (after decimation)
-    int stride = 1;              ///< lattice cells between points
-    std::vector<float> velocity; ///< [nz][ny][nx][3], lattice units
-    std::vector<float> density;  ///< [nz][ny][nx], rho
+    int nx = 0, ny = 0, nz = 0;        ///< points (after decimation)
+    int stride = 1;                    ///< lattice cells between points
+    std::vector<float> velocity;       ///< [nz][ny][nx][3], lattice units
+    std::vector<float> density;        ///< [nz][ny][nx], rho
+    std::vector<FluidPlane> midplanes; ///< none, or the planes of normal x and y
 };
 
 struct MembraneSnapshot {
@@ -23,8 +35,9 @@ struct MembraneSnapshot {
     std::vector<double> node_velocity; ///< [n][3]
 };
 
-/// Writes DIR/snapshot_NNNNNNNNNN.h5 and rewrites DIR/fluid.xdmf and DIR/membrane.xdmf
-/// with every snapshot listed so far (`times` and `steps`, this one included).
+/// Writes DIR/snapshot_NNNNNNNNNN.h5 and rewrites DIR/fluid.xdmf, DIR/membrane.xdmf and
+/// (with mid-planes) DIR/midplane_x.xdmf and DIR/midplane_y.xdmf with every snapshot
+/// listed so far (`times` and `steps`, this one included).
 void write_snapshot(const std::string& folder, long step, double t_star, const FluidSnapshot& fluid,
                     const MembraneSnapshot* membrane, const std::vector<long>& steps,
                     const std::vector<double>& times);
