@@ -59,13 +59,20 @@ record "commit" "$commit"
 
 if [[ "$mode" != studies ]]; then
 
+step "copy bandwidth (the roofline's limit on this card)"
+# PyTorch is on the GPU machine; 2.99 TB/s (the H100's, measured before) otherwise.
+peak=$(python3 tools/copy_bandwidth.py 2> "$out/copy-bandwidth.err" || echo 2.99e12)
+echo "$peak" | tee "$out/copy-bandwidth.txt"
+record "device-to-device copy (read + write)" "$peak B/s"
+
 step "benchmarks"
-bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --json "$out/bench.jsonl")
+bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --peak-bandwidth "$peak"
+       --json "$out/bench.jsonl")
 rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
+build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --peak-bandwidth "$peak" --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 
 step "CPU and GPU runs of the Womersley scene (fp64)"
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
