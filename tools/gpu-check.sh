@@ -70,9 +70,6 @@ bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --peak-ba
        --json "$out/bench.jsonl")
 rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
-"${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --peak-bandwidth "$peak" --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 
 step "CPU and GPU runs of the Womersley scene (fp64)"
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
@@ -123,6 +120,11 @@ if cmp -s "$out/restart-a/timeseries.csv" "$out/restart-b/timeseries.csv" && \
 else
   record "GPU restart (2 ranks -> 1 rank)" "$($py tools/compare_runs.py "$out/restart-a" "$out/restart-b" --tol 1e-12 | tail -1)"
 fi
+
+step "more benchmarks: BGK, MRT, a 51 M-fluid-cell lattice"
+"${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
+build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --peak-bandwidth "$peak" --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
