@@ -2,6 +2,7 @@
 // to the round-off of re-associated interpolation sums. Each rank also runs the whole
 // channel alone (Communicator::self) as the reference.
 #include "capflow/app/simulation.hpp"
+#include "capflow/core/device_memory.hpp"
 #include "capflow/io/scene.hpp"
 
 #include <gtest/gtest.h>
@@ -103,6 +104,60 @@ t_star_end = 1.0
     if (parallel::Communicator::world().size() > 1) {
         EXPECT_NE(owners.front(), owners.back()) << "ownership never moved";
     }
+}
+
+TEST(Distributed, TheForceFieldIsReadOnlyInTheForcedSlicesAcrossThePeriodicEnd)
+{
+    // A force in the global slices nz-2 .. 2 (through the periodic end, and on 2 or 3
+    // ranks across slab boundaries). Declaring exactly those slices forced must give the
+    // populations of the run that reads the field everywhere, bitwise; declaring other
+    // slices must lose the force (else the unforced kernel is not the one that runs).
+    const io::Scene scene = io::parse_scene(R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 4.0
+cells_per_a0 = 2
+[flow]
+Re = 10.0
+[capsule]
+Ca = 0.2
+mesh_level = 2
+[run]
+t_star_end = 1.0
+)",
+                                            "forced.toml");
+    FluidSimulation<double> everywhere(scene), forced(scene), elsewhere(scene);
+    const int nz = everywhere.channel().nz;
+    const int begin = everywhere.slabs().local_begin(), nl = everywhere.slabs().local_count();
+    const auto n_slice =
+        static_cast<std::size_t>(everywhere.channel().nx) * everywhere.channel().ny;
+    const std::size_t n_cells = n_slice * static_cast<std::size_t>(nl + 2);
+    std::vector<double> field(3 * n_cells, 0.0);
+    for (int k = 1; k <= nl; ++k) {
+        const int g = begin + k - 1;
+        if (g >= nz - 2 || g <= 2)
+            for (std::size_t c = 0; c < n_slice; ++c) {
+                field[k * n_slice + c] = 2e-5;               // x
+                field[2 * n_cells + k * n_slice + c] = 1e-5; // z
+            }
+    }
+    for (FluidSimulation<double>* sim : {&everywhere, &forced, &elsewhere})
+        memory::copy_to_device(sim->force_field(), field.data(), field.size() * sizeof(double));
+    forced.set_forced_slices(nz - 2, 5);
+    elsewhere.set_forced_slices(4, nz - 7);
+    for (int s = 0; s < 20; ++s)
+        for (FluidSimulation<double>* sim : {&everywhere, &forced, &elsewhere})
+            sim->advance();
+    const std::vector<double> reference = everywhere.slab_populations();
+    const std::vector<double> same = forced.slab_populations();
+    const std::vector<double> other = elsewhere.slab_populations();
+    std::size_t differing = 0, lost = 0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        differing += reference[i] != same[i];
+        lost += reference[i] != other[i];
+    }
+    EXPECT_EQ(differing, 0u) << "populations differ where the forced slices are exact";
+    EXPECT_GT(lost, 0u) << "the force was read outside the forced slices";
 }
 
 } // namespace
