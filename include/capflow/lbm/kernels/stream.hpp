@@ -112,9 +112,17 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     const Index z = rest / s.ny;
     const Index slice_node = x + s.nx * y;
     const bool boundary = v.kind[slice_node] == 2;
+    g[0] = f[cell];
+    if (!boundary && x > 0 && x < s.nx - 1 && y > 0 && y < s.ny - 1 && z > 0 && z < s.nz - 1) {
+        // Bulk cell away from every edge of the box: each neighbour is a fixed offset
+        // away, no wrap (the same values as below, fewer integer operations).
+        CAPFLOW_UNROLL
+        for (int q = 1; q < n_velocities; ++q)
+            g[q] = f[q * n + cell - (cx(q) + s.nx * (cy(q) + s.ny * cz(q)))];
+        return;
+    }
     const std::uint32_t mask = boundary ? v.link_mask[slice_node] : 0u;
     std::int32_t link = boundary ? v.link_offset[slice_node] : 0;
-    g[0] = f[cell];
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         if ((mask >> q) & 1u) {
