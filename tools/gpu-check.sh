@@ -8,6 +8,9 @@
 #   quick: everything but the two accuracy-cost studies; studies: the build and the studies.
 # Headers the machine lacks (toml++) are looked for in .carry/include, and the CPU runs
 # the GPU runs are compared with in .carry/reference (both made by tools/carry.sh).
+# GPU_CHECK_DRY_RUN=1 runs the same batch on the CPU backend with a few steps per timing
+# (no large lattice): a check of the script itself where there is no GPU.
+# GPU_CHECK_COMMIT names the commit where the tree has no .git (the device's copy).
 # The device tool returns at most 8 files from $OUT: the runs go to a work folder and
 # the text results are packed into $OUT/gpu-check-<mode>.tgz after every step, so that
 # a batch stopped at its time limit still returns what it measured.
@@ -26,6 +29,15 @@ pack() {
     -C "$out" . 2> /dev/null || true
 }
 export PATH=/usr/local/cuda/bin:$PATH
+dry=${GPU_CHECK_DRY_RUN:-0}
+backend=(-DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90)
+timing=(--steps 200 --repeats 7 --warmup 50)
+large_timing=(--steps 100 --repeats 5 --warmup 20)
+if [[ "$dry" == 1 ]]; then
+  backend=(-DCAPFLOW_ENABLE_CUDA=OFF)
+  timing=(--steps 2 --repeats 1 --warmup 1)
+  large_timing=()
+fi
 generator=()
 command -v ninja > /dev/null && generator=(-G Ninja)
 extra=(-DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib")
@@ -43,10 +55,10 @@ summary=()
 record() { summary+=("$(printf '%-44s %s' "$1" "$2")"); }
 
 step "device"
-nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --format=csv | tee "$out/device.txt"
+nvidia-smi --query-gpu=name,memory.total,clocks.max.memory,driver_version --format=csv | tee "$out/device.txt" || true
 
 step "configure and build (CUDA sm_90, warnings as errors)"
-cmake -S . -B build/gpu "${generator[@]}" -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+cmake -S . -B build/gpu "${generator[@]}" "${backend[@]}" \
   -DCMAKE_COMPILE_WARNING_AS_ERROR=ON -DCAPFLOW_PYTHON="$(command -v "$py")" "${extra[@]}" \
   > "$out/configure-gpu.log"
 # The solver first (the benchmarks need only it), the test binaries before the tests.
@@ -54,7 +66,7 @@ cmake --build build/gpu -j "$jobs" --target capflow > "$out/build-gpu.log" 2>&1 
 build/gpu/src/capflow info | tee "$out/info.txt"
 # From here on a failing step is recorded and the batch goes on.
 set +e
-commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+commit=${GPU_CHECK_COMMIT:-$(git rev-parse --short HEAD 2> /dev/null || echo unknown)}
 record "commit" "$commit"
 
 if [[ "$mode" != studies ]]; then
@@ -66,7 +78,7 @@ echo "$peak" | tee "$out/copy-bandwidth.txt"
 record "device-to-device copy (read + write)" "$peak B/s"
 
 step "benchmarks"
-bench=(build/gpu/src/capflow bench --steps 200 --repeats 7 --warmup 50 --peak-bandwidth "$peak"
+bench=(build/gpu/src/capflow bench "${timing[@]}" --peak-bandwidth "$peak"
        --json "$out/bench.jsonl")
 rm -f "$out/bench.jsonl"
 "${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
@@ -85,31 +97,50 @@ fi
 step "CPU and GPU runs of a capsule scene (fp64)"
 build/gpu/src/capflow run .carry/reference/capsule_short.toml --out "$out/capsule-gpu" | tail -2
 # Spreading adds with atomics in a different order on each backend: round-off
-# differences, amplified by nothing stiff over 1600 steps; 1e-8 bounds them.
-$py tools/compare_runs.py .carry/reference/capsule-cpu "$out/capsule-gpu" --tol 1e-8 > "$out/compare-capsule.txt" || true
+# differences that the capsule's dynamics carry along. Two CPU runs with 2 OpenMP
+# threads (atomics in a different order each time) differ by up to 5e-9 over these
+# 1600 steps; the GPU reorders every stencil sum, so 1e-7 (20 times that) is the bound,
+# set before any GPU run.
+$py tools/compare_runs.py .carry/reference/capsule-cpu "$out/capsule-gpu" --tol 1e-7 > "$out/compare-capsule.txt" || true
 record "CPU vs GPU capsule (fp64)" "$(tail -1 "$out/compare-capsule.txt")"
 
 step "capsule stage cost on the paper's lattice (80 x 80 x 320, 5120 triangles)"
 for prec in fp32 fp64; do
   sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$out/fig5_$prec.toml"
-  build/gpu/src/capflow bench --scene "$out/fig5_$prec.toml" --steps 200 --repeats 7 --warmup 50 \
+  build/gpu/src/capflow bench --scene "$out/fig5_$prec.toml" "${timing[@]}" \
     --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
 done
 
 step "two ranks on the one GPU: Womersley against one rank, and the halo cost"
-sed 's/^length_over_a0 = .*/length_over_a0 = 0.4375/' inputs/validation/womersley_tube.toml > "$out/womersley7.toml"
+sed -e 's/^length_over_a0 = .*/length_over_a0 = 0.4375/' \
+    -e 's/^progress_every = .*/progress_every = 5.0\ncheckpoint_every = 3.5/' \
+    inputs/validation/womersley_tube.toml > "$out/womersley7.toml"
 build/gpu/src/capflow run "$out/womersley7.toml" --out "$out/wom7-1" > /dev/null
 mpirun -n 2 build/gpu/src/capflow run "$out/womersley7.toml" --out "$out/wom7-2" > /dev/null
-$py tools/compare_runs.py "$out/wom7-1" "$out/wom7-2" --tol 1e-12 > "$out/compare-ranks.txt" || true
-record "GPU 1 vs 2 ranks Womersley (fp64)" "$(tail -1 "$out/compare-ranks.txt")"
+# The fields: the final checkpoints' populations, compared value by value.
+$py - "$out/wom7-1" "$out/wom7-2" > "$out/compare-ranks-populations.txt" <<'PY'
+import glob, sys
+import h5py
+import numpy as np
+a, b = (sorted(glob.glob(f"{d}/checkpoints/*.h5"))[-1] for d in sys.argv[1:3])
+with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+    pa, pb = fa["fluid/populations"][...], fb["fluid/populations"][...]
+print(f"populations after 4480 steps: {np.count_nonzero(pa != pb)} of {pa.size} differ "
+      f"(largest difference {np.abs(pa - pb).max():.3e})")
+PY
+record "GPU 1 vs 2 ranks Womersley fields (fp64)" "$(tail -1 "$out/compare-ranks-populations.txt")"
+# The samples: sums re-associated over the ranks, printed with 12 significant digits,
+# which quantize at up to 1e-11 relative: 2e-11 lets a flipped last digit pass.
+$py tools/compare_runs.py "$out/wom7-1" "$out/wom7-2" --tol 2e-11 > "$out/compare-ranks.txt" || true
+record "GPU 1 vs 2 ranks Womersley samples (fp64)" "$(tail -1 "$out/compare-ranks.txt")"
 for ranks in 1 2; do
-  mpirun -n $ranks build/gpu/src/capflow bench --scene "$out/fig5_fp32.toml" --steps 200 --repeats 7 \
-    --warmup 50 --json "$out/bench-ranks.jsonl" | tee -a "$out/bench-ranks.txt"
+  mpirun -n $ranks build/gpu/src/capflow bench --scene "$out/fig5_fp32.toml" "${timing[@]}" \
+    --json "$out/bench-ranks.jsonl" | tee -a "$out/bench-ranks.txt"
 done
 
 step "restart on the GPU: 2N steps against N + restart + N (serial HDF5 here)"
 sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_every = 0.5/' \
-    -e 's/^progress_every = .*/progress_every = 5.0\ncheckpoint_every = 1.0/' "$out/womersley7.toml" > "$out/restart_full.toml"
+    -e 's/^checkpoint_every = .*/checkpoint_every = 1.0/' "$out/womersley7.toml" > "$out/restart_full.toml"
 sed 's/^t_star_end = 2.0/t_star_end = 1.0/' "$out/restart_full.toml" > "$out/restart_half.toml"
 build/gpu/src/capflow run "$out/restart_full.toml" --out "$out/restart-a" > /dev/null
 mpirun -n 2 build/gpu/src/capflow run "$out/restart_half.toml" --out "$out/restart-b" > /dev/null
@@ -124,19 +155,27 @@ fi
 step "more benchmarks: BGK, MRT, a 51 M-fluid-cell lattice"
 "${bench[@]}" --diameter 80 --length 320 --collision bgk --wall bounce-back --kernel specialised --precision both | tee -a "$out/bench.txt"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
-build/gpu/src/capflow bench --steps 100 --repeats 5 --warmup 20 --peak-bandwidth "$peak" --json "$out/bench.jsonl" --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
+if [[ ${#large_timing[@]} -gt 0 ]]; then
+  build/gpu/src/capflow bench "${large_timing[@]}" --peak-bandwidth "$peak" --json "$out/bench.jsonl" \
+    --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both \
+    | tee -a "$out/bench.txt"
+fi
 
 step "demo scene (README)"
 build/gpu/src/capflow run inputs/demo.toml --out "$out/demo" | tail -2
 record "demo on GPU" "$(grep -o '"wall_time_s": [0-9.e+-]*' "$out/demo/summary.json")"
 
 step "test suite on the GPU"
+if [[ "$dry" == 1 ]]; then
+  record "ctest" "skipped in a dry run (CI runs the CPU suite)"
+else
 cmake --build build/gpu -j "$jobs" >> "$out/build-gpu.log" 2>&1 || tail -40 "$out/build-gpu.log"
 if (cd build/gpu && timeout 300 ctest -j 8 --output-on-failure --timeout 240 > "$out/ctest-gpu.log" 2>&1); then
   record "ctest (GPU build)" "$(grep -E 'tests passed' "$out/ctest-gpu.log")"
 else
   record "ctest (GPU build)" "FAILED: $(grep -E 'tests passed|tests failed' "$out/ctest-gpu.log")"
   grep -E "Failed|FAILED|\*\*\*" "$out/ctest-gpu.log" | head -20
+fi
 fi
 
 fi
