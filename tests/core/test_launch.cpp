@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <vector>
 
@@ -25,6 +27,37 @@ double sum_of_indices(Index n)
 double harmonic_sum(Index n)
 {
     return reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); });
+}
+
+/// Sum of the indices left on the device by reduce_into, then copied back.
+double sum_of_indices_on_device(Index n)
+{
+    DeviceBuffer<double> result(1);
+    reduce_into(
+        n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); }, result.data());
+    return result.to_host()[0];
+}
+
+/// Smallest and largest of a pattern: a monoid under + for reduce.
+struct Range {
+    double low, high;
+    CAPFLOW_HD Range operator+(const Range& o) const
+    {
+        return {low < o.low ? low : o.low, high > o.high ? high : o.high};
+    }
+};
+
+Range pending_range(const DeviceBuffer<double>& values, DeviceBuffer<double>& later)
+{
+    const double* v = values.data();
+    PendingSum<Range> pending;
+    pending.start(static_cast<Index>(values.size()), Range{1e300, -1e300}, [=] CAPFLOW_HD(Index i) {
+        return Range{v[i], v[i]};
+    });
+    // Work queued after start() must not change what the pending sum reads.
+    double* w = later.data();
+    for_each(static_cast<Index>(later.size()), [=] CAPFLOW_HD(Index i) { w[i] = -5.0; });
+    return pending.value();
 }
 
 TEST(Launch, ForEachVisitsEveryIndexOnce)
@@ -54,6 +87,27 @@ TEST(Launch, ReduceRepeatsBitwise)
     const double second = harmonic_sum(n);
     EXPECT_EQ(first, second);
     EXPECT_NEAR(first, 14.14143, 1e-4); // harmonic number H_n = ln n + 0.5772 + 1/(2n)
+}
+
+TEST(Launch, ReduceIntoLeavesTheExactSumOnTheDevice)
+{
+    // As for reduce: integers add exactly in any order, here also across the two kernels.
+    const Index n = 300001; // more blocks than the partial-sum kernel has threads
+    EXPECT_EQ(sum_of_indices_on_device(n),
+              0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
+    EXPECT_EQ(sum_of_indices_on_device(1), 0.0);
+}
+
+TEST(Launch, PendingSumReturnsTheRangeOfItsStart)
+{
+    std::vector<double> host(5000);
+    for (std::size_t i = 0; i < host.size(); ++i)
+        host[i] = std::sin(0.01 * static_cast<double>(i)) * (1.0 + 1e-3 * static_cast<double>(i));
+    const DeviceBuffer<double> values(host);
+    DeviceBuffer<double> later(1 << 20);
+    const Range r = pending_range(values, later);
+    EXPECT_EQ(r.low, *std::min_element(host.begin(), host.end()));
+    EXPECT_EQ(r.high, *std::max_element(host.begin(), host.end()));
 }
 
 TEST(DeviceBuffer, RoundTripAndMove)
