@@ -35,71 +35,58 @@ std::string snapshot_name(long step)
     return fmt::format("snapshot_{:010d}.h5", step);
 }
 
-void write_fluid_xdmf(const std::string& folder, const FluidSnapshot& f,
-                      const std::vector<long>& steps, const std::vector<double>& times)
-{
-    std::ostringstream x;
-    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-      << "<Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::size_t i = 0; i < steps.size(); ++i) {
-        const std::string file = snapshot_name(steps[i]);
-        x << fmt::format("<Grid Name=\"step {}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n",
-                         steps[i], times[i]);
-        x << fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n",
-                         f.nz, f.ny, f.nx);
-        x << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-          << "<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 0 0</DataItem>\n"
-          << fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">{0} {0} "
-                         "{0}</DataItem>\n</Geometry>\n",
-                         f.stride);
-        x << fmt::format("<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
-                         "<DataItem Dimensions=\"{} {} {} 3\" NumberType=\"Float\" Precision=\"4\" "
-                         "Format=\"HDF\">{}:/fluid/velocity</DataItem>\n</Attribute>\n",
-                         f.nz, f.ny, f.nx, file);
-        x << fmt::format("<Attribute Name=\"density\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-                         "<DataItem Dimensions=\"{} {} {}\" NumberType=\"Float\" Precision=\"4\" "
-                         "Format=\"HDF\">{}:/fluid/density</DataItem>\n</Attribute>\n</Grid>\n",
-                         f.nz, f.ny, f.nx, file);
-    }
-    x << "</Grid>\n</Domain>\n</Xdmf>\n";
-    std::ofstream(folder + "/fluid.xdmf") << x.str();
-}
+/// A structured grid of points (velocity, density) in HDF5 group `group` of every
+/// snapshot, as one XDMF time series. Dimensions, origin and spacing in z, y, x order,
+/// the order of 3DCoRectMesh.
+struct GridSeries {
+    std::string group;
+    int dims[3];
+    double origin[3];
+    double spacing;
+};
 
-/// One XDMF series for a mid-plane: a 3DCoRectMesh one point thick along its normal
-/// (dimensions and origin in z, y, x order).
-void write_plane_xdmf(const std::string& folder, const FluidPlane& p,
-                      const std::vector<long>& steps, const std::vector<double>& times)
+void write_grid_xdmf(const std::string& folder, const GridSeries& g, const std::vector<long>& steps,
+                     const std::vector<double>& times)
 {
-    const std::string name = std::string("midplane_") + p.normal;
-    const int ny = p.normal == 'x' ? p.n_across : 1, nx = p.normal == 'x' ? 1 : p.n_across;
-    const double ox = p.normal == 'x' ? p.position : 0.0, oy = p.normal == 'x' ? 0.0 : p.position;
+    const int nz = g.dims[0], ny = g.dims[1], nx = g.dims[2];
     std::ostringstream x;
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
       << fmt::format("<Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-                     name);
+                     g.group);
     for (std::size_t i = 0; i < steps.size(); ++i) {
         const std::string file = snapshot_name(steps[i]);
         x << fmt::format("<Grid Name=\"step {}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n",
                          steps[i], times[i]);
-        x << fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n",
-                         p.nz, ny, nx);
+        x << fmt::format("<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n", nz,
+                         ny, nx);
         x << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-          << fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 {} "
+          << fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">{} {} "
                          "{}</DataItem>\n",
-                         oy, ox)
-          << "<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">1 1 1</DataItem>\n"
-          << "</Geometry>\n";
+                         g.origin[0], g.origin[1], g.origin[2])
+          << fmt::format("<DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">{0} {0} "
+                         "{0}</DataItem>\n</Geometry>\n",
+                         g.spacing);
         x << fmt::format("<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
                          "<DataItem Dimensions=\"{} {} {} 3\" NumberType=\"Float\" Precision=\"4\" "
                          "Format=\"HDF\">{}:/{}/velocity</DataItem>\n</Attribute>\n",
-                         p.nz, ny, nx, file, name);
+                         nz, ny, nx, file, g.group);
         x << fmt::format("<Attribute Name=\"density\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                          "<DataItem Dimensions=\"{} {} {}\" NumberType=\"Float\" Precision=\"4\" "
                          "Format=\"HDF\">{}:/{}/density</DataItem>\n</Attribute>\n</Grid>\n",
-                         p.nz, ny, nx, file, name);
+                         nz, ny, nx, file, g.group);
     }
     x << "</Grid>\n</Domain>\n</Xdmf>\n";
-    std::ofstream(folder + "/" + name + ".xdmf") << x.str();
+    std::ofstream(folder + "/" + g.group + ".xdmf") << x.str();
+}
+
+/// The series of a mid-plane: one point thick along its normal.
+GridSeries plane_series(const FluidPlane& p)
+{
+    const bool normal_x = p.normal == 'x';
+    return {std::string("midplane_") + p.normal,
+            {p.nz, normal_x ? p.n_across : 1, normal_x ? 1 : p.n_across},
+            {0.0, normal_x ? 0.0 : p.position, normal_x ? p.position : 0.0},
+            1.0};
 }
 
 void write_membrane_xdmf(const std::string& folder, const MembraneSnapshot& m,
@@ -154,13 +141,12 @@ void write_snapshot(const std::string& folder, long step, double t_star, const F
         write_dataset(file, "fluid/density", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {nz, ny, nx},
                       fluid.density.data());
         for (const FluidPlane& p : fluid.midplanes) {
-            const std::string name = std::string("midplane_") + p.normal;
-            const auto pz = static_cast<hsize_t>(p.nz), pn = static_cast<hsize_t>(p.n_across);
-            const hsize_t py = p.normal == 'x' ? pn : 1, px = p.normal == 'x' ? 1 : pn;
-            write_dataset(file, name + "/velocity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+            const GridSeries g = plane_series(p);
+            const hsize_t pz = g.dims[0], py = g.dims[1], px = g.dims[2];
+            write_dataset(file, g.group + "/velocity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
                           {pz, py, px, 3}, p.velocity.data());
-            write_dataset(file, name + "/density", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {pz, py, px},
-                          p.density.data());
+            write_dataset(file, g.group + "/density", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+                          {pz, py, px}, p.density.data());
         }
         if (membrane) {
             const hsize_t n = membrane->points.size() / 3, t = membrane->triangles.size() / 3;
@@ -189,9 +175,14 @@ void write_snapshot(const std::string& folder, long step, double t_star, const F
         throw;
     }
     H5Fclose(file);
-    write_fluid_xdmf(folder, fluid, steps, times);
+    write_grid_xdmf(folder,
+                    {"fluid",
+                     {fluid.nz, fluid.ny, fluid.nx},
+                     {0.0, 0.0, 0.0},
+                     static_cast<double>(fluid.stride)},
+                    steps, times);
     for (const FluidPlane& p : fluid.midplanes)
-        write_plane_xdmf(folder, p, steps, times);
+        write_grid_xdmf(folder, plane_series(p), steps, times);
     if (membrane)
         write_membrane_xdmf(folder, *membrane, steps, times);
 }
