@@ -44,16 +44,6 @@ void padded_slices(const ZRange& r, double pad, int& first, int& count)
     count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
 }
 
-/// The same for the nodes x, reduced now.
-void slices_around(const Vec3* x, Index n, double pad, int& first, int& count)
-{
-    padded_slices(reduce(n, ZRange{infinity, -infinity},
-                         [=] CAPFLOW_HD(Index i) {
-                             return ZRange{x[i].z, x[i].z};
-                         }),
-                  pad, first, count);
-}
-
 /// y = x + s k over n nodes.
 void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
 {
@@ -173,10 +163,10 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     const double support = ibm::delta_half_width(m_delta);
     // The slices the stencils of this step can reach: the nodes move less than a cell
     // per step (lattice velocities < 0.2), so one cell of padding covers RK4's trial
-    // positions and the spreading from the new positions. One reduction (one host
-    // round trip) serves the interpolation, the clearing and the spreading.
-    // The range was reduced at the end of the last step (or at setup): the host waits
-    // here only for that, while the fluid step queued behind it runs.
+    // positions and the spreading from the new positions; the one range serves the
+    // interpolation, the clearing and the spreading. It was reduced at the end of the
+    // last step (or at setup): the host waits here only for that, while the fluid step
+    // queued behind it runs.
     int first = 0, count = 0;
     padded_slices(m_z_range->sum.value(), support + 1.0, first, count);
     fluid.velocity_in_slices(first, count, m_velocity.data());
@@ -233,10 +223,12 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     m_force.copy_from_host(forces);
     Real* field = fluid.force_field();
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
-    slices_around(m_x.data(), n, ibm::delta_half_width(m_delta), m_spread_first, m_spread_count);
+    // The range of the restored nodes, for this spreading and the next advance().
+    start_z_range(*m_z_range, m_x.data(), n);
+    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta), m_spread_first,
+                  m_spread_count);
     ibm::spread_forces(m_delta, m_grid, m_x.data(), m_force.data(), n, field);
     fluid.set_forced_slices(m_spread_first, m_spread_count);
-    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
 }
 
 template <class Real>
