@@ -26,7 +26,8 @@ capflow_test(test_ibm unit DEVICE SOURCES ibm/test_delta.cpp ibm/test_coupling.c
              LIBS capflow_ibm)
 capflow_test(test_analysis unit SOURCES analysis/test_exact_flow.cpp LIBS capflow_analysis)
 capflow_test(test_io unit SOURCES io/test_scene.cpp io/test_units.cpp LIBS capflow_io)
-capflow_test(test_app unit SOURCES app/test_bench_baseline.cpp LIBS capflow_app)
+capflow_test(test_app unit SOURCES app/test_bench_baseline.cpp app/test_overlapped_step.cpp
+             LIBS capflow_app)
 capflow_test(test_validation validation
              SOURCES validation/test_poiseuille.cpp validation/test_womersley.cpp
                      validation/test_couette.cpp validation/test_capsule.cpp

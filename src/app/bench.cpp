@@ -121,6 +121,9 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
     const double step = slowest(median_per_step(o, [&] { sim.advance(); }));
+    // The same step with the coupling queued before the fluid, not beside it.
+    const double sequential =
+        sim.capsule() ? slowest(median_per_step(o, [&] { sim.advance_in_sequence(); })) : step;
     const double fluid = slowest(median_per_step(o, [&] { sim.fluid().advance(); }));
     const double capsule =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
@@ -137,9 +140,12 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     fmt::print(shown, "{:<28} {:>12}\n", "stage", "ms per step");
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
     fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
-    if (sim.capsule())
+    if (sim.capsule()) {
         fmt::print(shown, "{:<28} {:>12.4f}   (full step / fluid = {:.3f})\n", "capsule stages",
                    1e3 * capsule, step / fluid);
+        fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; coupling not overlapped)\n",
+                   "full step in sequence", 1e3 * sequential, sequential / fluid);
+    }
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
                "halo exchange alone", 1e3 * halo, sim.fluid().halo_bytes());
     if (sim.capsule()) {
@@ -164,11 +170,12 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     if (json && comm.is_root())
         *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", \"precision\": \"{}\", "
                              "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
+                             "\"sequential_step_s\": {:.6e}, "
                              "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
                              "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
-                             sim.fluid().n_fluid_cells(), comm.size(), step, fluid, capsule, halo,
-                             sim.fluid().halo_bytes(), mlups);
+                             sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
+                             capsule, halo, sim.fluid().halo_bytes(), mlups);
     if (baseline)
         baseline->compare({{"device", device},
                            {"scene", scene.name},

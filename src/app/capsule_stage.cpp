@@ -98,7 +98,6 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
         v += centre;
     m_x = DeviceBuffer<Vec3>(x);
     m_z_range = std::make_unique<PendingZRange>();
-    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
     m_force = DeviceBuffer<Vec3>(n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
@@ -159,17 +158,29 @@ void CapsuleStage<Real>::broadcast_from(int root)
 template <class Real>
 void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
 {
-    const Index n = m_membrane.n_nodes();
-    const double support = ibm::delta_half_width(m_delta);
+    prepare(fluid);
+    couple(fluid);
+}
+
+template <class Real>
+void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
+{
     // The slices the stencils of this step can reach: the nodes move less than a cell
     // per step (lattice velocities < 0.2), so one cell of padding covers RK4's trial
     // positions and the spreading from the new positions; the one range serves the
     // interpolation, the clearing and the spreading. It was reduced at the end of the
     // last step (or at setup): the host waits here only for that, while the fluid step
     // queued behind it runs.
-    int first = 0, count = 0;
-    padded_slices(m_z_range->sum.value(), support + 1.0, first, count);
-    fluid.velocity_in_slices(first, count, m_velocity.data());
+    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta) + 1.0, m_reach_first,
+                  m_reach_count);
+    fluid.set_forced_slices(m_reach_first, m_reach_count);
+}
+
+template <class Real>
+void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
+{
+    const Index n = m_membrane.n_nodes();
+    fluid.velocity_in_slices(m_reach_first, m_reach_count, m_velocity.data());
 
     Vec3* x = m_x.data();
     if (m_rk4) {
@@ -204,10 +215,9 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
     Real* field = fluid.force_field();
     if (m_spread_count > 0)
         ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
-    m_spread_first = first;
-    m_spread_count = count;
+    m_spread_first = m_reach_first;
+    m_spread_count = m_reach_count;
     ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
-    fluid.set_forced_slices(m_spread_first, m_spread_count);
     start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
 }
 

@@ -142,6 +142,37 @@ void FluidSimulation<Real>::advance()
         if (nl > 2)
             stream_collide(2, nl - 2);
     }
+    finish_step();
+}
+
+template <class Real>
+void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& coupling)
+{
+    if (m_slabs.n_ranks > 1) {
+        coupling();
+        advance();
+        return;
+    }
+    m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
+    const int nl = m_slabs.local_count();
+    // The coupling reads the populations of this step: everything queued so far.
+    m_fluid_ready.record();
+    stream_collide(1, nl, Slices::unforced);
+    {
+        const StreamScope in(m_coupling_stream);
+        m_fluid_ready.wait();
+        coupling();
+        m_coupled.record();
+    }
+    m_coupled.wait();
+    stream_collide(1, nl, Slices::forced);
+    m_halo.start(m_lattice.next_populations());
+    finish_step();
+}
+
+template <class Real>
+void FluidSimulation<Real>::finish_step()
+{
     m_halo.finish(m_lattice.next_populations());
     m_lattice.swap();
     ++m_step;
@@ -151,7 +182,7 @@ void FluidSimulation<Real>::advance()
 }
 
 template <class Real>
-void FluidSimulation<Real>::stream_collide(int first_local, int n_local)
+void FluidSimulation<Real>::stream_collide(int first_local, int n_local, Slices which)
 {
     // Runs of local slices that are all forced or all unforced, one launch each.
     const int nz = m_channel.nz, begin = m_slabs.local_begin();
@@ -165,8 +196,9 @@ void FluidSimulation<Real>::stream_collide(int first_local, int n_local)
         int run_end = run_first + 1;
         while (run_end < first_local + n_local && forced(run_end) == run_forced)
             ++run_end;
-        (run_forced ? m_stream_collide : m_stream_collide_unforced)(m_lattice, m_inputs, run_first,
-                                                                    run_end - run_first);
+        if (which == Slices::all || run_forced == (which == Slices::forced))
+            (run_forced ? m_stream_collide : m_stream_collide_unforced)(
+                m_lattice, m_inputs, run_first, run_end - run_first);
         run_first = run_end;
     }
 }

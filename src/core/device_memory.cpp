@@ -1,6 +1,7 @@
 #include "capflow/core/device_memory.hpp"
 
 #include "capflow/core/error.hpp"
+#include "capflow/core/stream.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +13,27 @@
 #endif
 
 namespace capflow::memory {
+
+#if defined(CAPFLOW_USE_CUDA)
+namespace {
+
+/// A copy ordered in the current stream, finished on return. On the default stream
+/// cudaMemcpy does exactly that; a scoped stream is not ordered against the default one,
+/// so its copies queue behind its own kernels and wait for that stream alone.
+void copy_in_current_stream(void* destination, const void* source, std::size_t bytes,
+                            cudaMemcpyKind kind)
+{
+    if (detail::current_stream_slot() == 0) {
+        CAPFLOW_CUDA_CHECK(cudaMemcpy(destination, source, bytes, kind));
+        return;
+    }
+    const cudaStream_t stream = detail::current_stream();
+    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(destination, source, bytes, kind, stream));
+    CAPFLOW_CUDA_CHECK(cudaStreamSynchronize(stream));
+}
+
+} // namespace
+#endif
 
 void* allocate(std::size_t bytes)
 {
@@ -48,7 +70,7 @@ void copy_to_device(void* device, const void* host, std::size_t bytes)
     if (bytes == 0)
         return;
 #if defined(CAPFLOW_USE_CUDA)
-    CAPFLOW_CUDA_CHECK(cudaMemcpy(device, host, bytes, cudaMemcpyHostToDevice));
+    copy_in_current_stream(device, host, bytes, cudaMemcpyHostToDevice);
 #else
     std::memcpy(device, host, bytes);
 #endif
@@ -59,7 +81,7 @@ void copy_to_host(void* host, const void* device, std::size_t bytes)
     if (bytes == 0)
         return;
 #if defined(CAPFLOW_USE_CUDA)
-    CAPFLOW_CUDA_CHECK(cudaMemcpy(host, device, bytes, cudaMemcpyDeviceToHost));
+    copy_in_current_stream(host, device, bytes, cudaMemcpyDeviceToHost);
 #else
     std::memcpy(host, device, bytes);
 #endif
@@ -70,7 +92,7 @@ void copy_on_device(void* destination, const void* source, std::size_t bytes)
     if (bytes == 0)
         return;
 #if defined(CAPFLOW_USE_CUDA)
-    CAPFLOW_CUDA_CHECK(cudaMemcpy(destination, source, bytes, cudaMemcpyDeviceToDevice));
+    copy_in_current_stream(destination, source, bytes, cudaMemcpyDeviceToDevice);
 #else
     std::memcpy(destination, source, bytes);
 #endif

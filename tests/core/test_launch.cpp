@@ -1,6 +1,7 @@
 // The launch layer: every index visited once, reductions exact and repeatable.
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/launch.hpp"
+#include "capflow/core/stream.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,52 @@ Range pending_range(const DeviceBuffer<double>& values, DeviceBuffer<double>& la
     return pending.value();
 }
 
+/// A long kernel chain in a scoped stream, then a sum over its result in the default
+/// stream that waits only through an event, while both streams also reduce at once
+/// (each stream has its own scratch). Returns {sum of b, sum in the stream, sum here}.
+std::vector<double> two_streams(Index n)
+{
+    DeviceBuffer<double> a(static_cast<std::size_t>(n)), b(static_cast<std::size_t>(n));
+    DeviceBuffer<double> sums(2);
+    double *pa = a.data(), *pb = b.data(), *ps = sums.data();
+    fill(pb, n, 0.0);
+    const Stream side(true);
+    StreamEvent filled;
+    {
+        const StreamScope in(side);
+        // Several passes, so that the default stream would overtake them without the event.
+        for (int pass = 0; pass < 8; ++pass)
+            for_each(n, [=] CAPFLOW_HD(Index i) { pa[i] = static_cast<double>(i % 97) + pass; });
+        reduce_into(
+            n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i % 89); }, ps);
+        filled.record();
+    }
+    reduce_into(
+        n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i % 83); }, ps + 1);
+    filled.wait();
+    for_each(n, [=] CAPFLOW_HD(Index i) { pb[i] = 2.0 * pa[i]; });
+    const std::vector<double> s = sums.to_host();
+    return {reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return pb[i]; }), s[0], s[1]};
+}
+
+/// Values written in a scoped stream and copied back inside its scope.
+std::vector<int> copied_in_scope(Index n)
+{
+    const Stream side(false);
+    const StreamScope in(side);
+    DeviceBuffer<int> out(static_cast<std::size_t>(n));
+    int* o = out.data();
+    for_each(n, [=] CAPFLOW_HD(Index i) { o[i] = static_cast<int>(3 * i); });
+    return out.to_host();
+}
+
+/// Sum over i < n of (i mod m), exactly.
+double sum_of_residues(Index n, Index m)
+{
+    const Index full = n / m, rest = n % m;
+    return static_cast<double>(full * m * (m - 1) / 2 + rest * (rest - 1) / 2);
+}
+
 TEST(Launch, ForEachVisitsEveryIndexOnce)
 {
     const Index n = 100003; // not a multiple of any block size
@@ -108,6 +155,24 @@ TEST(Launch, PendingSumReturnsTheRangeOfItsStart)
     const Range r = pending_range(values, later);
     EXPECT_EQ(r.low, *std::min_element(host.begin(), host.end()));
     EXPECT_EQ(r.high, *std::max_element(host.begin(), host.end()));
+}
+
+TEST(Streams, EventsOrderWorkAcrossStreamsAndReductionsDoNotShareScratch)
+{
+    const Index n = 1 << 22; // long enough for the default stream to overtake an unordered chain
+    const std::vector<double> r = two_streams(n);
+    // The last pass wrote (i mod 97) + 7: b sums to twice that.
+    EXPECT_EQ(r[0], 2.0 * (sum_of_residues(n, 97) + 7.0 * static_cast<double>(n)));
+    EXPECT_EQ(r[1], sum_of_residues(n, 89));
+    EXPECT_EQ(r[2], sum_of_residues(n, 83));
+}
+
+TEST(Streams, CopiesInAScopeWaitForThatStreamsWork)
+{
+    const Index n = 100003;
+    const std::vector<int> host = copied_in_scope(n);
+    for (Index i = 0; i < n; ++i)
+        ASSERT_EQ(host[i], static_cast<int>(3 * i)) << "index " << i;
 }
 
 TEST(DeviceBuffer, RoundTripAndMove)

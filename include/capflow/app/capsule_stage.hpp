@@ -41,8 +41,15 @@ public:
     CapsuleStage(const CapsuleStage&) = delete;
     CapsuleStage& operator=(const CapsuleStage&) = delete;
 
-    /// The coupling part of one step; call before fluid.advance().
+    /// The coupling part of one step, prepare() then couple(); call before fluid.advance().
     void advance(FluidSimulation<Real>& fluid);
+    /// Sets the slices this step's coupling can reach (from the z range the last step
+    /// reduced) as the fluid's forced slices.
+    void prepare(FluidSimulation<Real>& fluid);
+    /// Interpolation, node advance, membrane forces and spreading within the slices
+    /// prepare() set: queued in the current stream (on one rank nothing here waits for
+    /// the device).
+    void couple(FluidSimulation<Real>& fluid);
     CapsuleSample sample() const;
     /// Nodes outside the channel (a capsule pushed through the wall): must stay 0.
     long nodes_outside() const;
@@ -80,8 +87,9 @@ private:
     membrane::Membrane m_membrane;
     double m_axis_x, m_axis_y;
     DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
-    DeviceBuffer<Real> m_velocity; ///< 3 n_cells, valid only in the slab being used
-    int m_spread_first = 0, m_spread_count = 0;
+    DeviceBuffer<Real> m_velocity;              ///< 3 n_cells, valid only in the slab being used
+    int m_reach_first = 0, m_reach_count = 0;   ///< this step's slices (prepare)
+    int m_spread_first = 0, m_spread_count = 0; ///< where the force field is not zero
     std::unique_ptr<PendingZRange> m_z_range;
     std::vector<std::string> m_stages;
 };

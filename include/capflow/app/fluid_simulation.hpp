@@ -6,6 +6,7 @@
 /// wall rule -> swap. Diagnostics read the moments at sample times only.
 
 #include "capflow/analysis/exact_flow.hpp"
+#include "capflow/core/stream.hpp"
 #include "capflow/geometry/wall_links.hpp"
 #include "capflow/io/scene.hpp"
 #include "capflow/io/units.hpp"
@@ -14,6 +15,7 @@
 #include "capflow/parallel/decomposition.hpp"
 #include "capflow/parallel/halo_exchange.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +59,14 @@ public:
     FluidSimulation(FluidSimulation&&) = delete; // the halo exchange refers to m_comm
 
     void advance();
+    /// One step whose force field `coupling` fills first, the coupling run beside the
+    /// slices it does not force: call set_forced_slices() before. On one rank the
+    /// unforced slices are queued, then the coupling in a high-priority stream of its
+    /// own, and the forced slices wait for it; the result is that of coupling() and
+    /// advance() (the unforced kernel reads neither the force field nor what the
+    /// coupling writes). On several ranks the coupling's exchanges block the host: it
+    /// runs first, then advance().
+    void advance_with_coupling(const std::function<void()>& coupling);
     /// The halo exchange alone (start and finish) on the current populations: refreshes
     /// the ghosts with what they already hold; for timing the exchange.
     void exchange_halo();
@@ -106,8 +116,12 @@ public:
 
 private:
     double total_mass() const;
-    /// The fused step over local slices first_local .. first_local + n_local - 1.
-    void stream_collide(int first_local, int n_local);
+    enum class Slices { all, forced, unforced };
+    /// The fused step over those of local slices first_local .. first_local + n_local - 1
+    /// that `which` selects.
+    void stream_collide(int first_local, int n_local, Slices which = Slices::all);
+    /// After the local slices: the halo, the swap, the step count and mass correction.
+    void finish_step();
 
     parallel::Communicator m_comm;
     io::Scene m_scene;
@@ -123,6 +137,8 @@ private:
     lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
     lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it
     int m_forced_first = 0, m_forced_count = 0;
+    Stream m_coupling_stream{true};
+    StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
     bool m_mass_correction = false;
     double m_target_mass = 0.0; ///< total rho - 1 over fluid cells held by the correction

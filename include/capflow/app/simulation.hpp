@@ -22,8 +22,20 @@ public:
             m_capsule = std::make_unique<CapsuleStage<Real>>(scene, m_fluid);
     }
 
-    /// One time step: the capsule's coupling (it fills the force field), then the fluid.
+    /// One time step: the capsule's coupling (it fills the force field), then the fluid;
+    /// the coupling runs beside the fluid slices it does not force.
     void advance()
+    {
+        if (!m_capsule) {
+            m_fluid.advance();
+            return;
+        }
+        m_capsule->prepare(m_fluid);
+        m_fluid.advance_with_coupling([this] { m_capsule->couple(m_fluid); });
+    }
+    /// The same step with the coupling and the fluid one after the other (the reference
+    /// the overlapped step must equal, and its cost without the overlap).
+    void advance_in_sequence()
     {
         if (m_capsule)
             m_capsule->advance(m_fluid);

@@ -9,6 +9,7 @@
 #include "capflow/core/config.hpp"
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/error.hpp"
+#include "capflow/core/stream.hpp"
 
 #include <vector>
 
@@ -97,11 +98,13 @@ __global__ void __launch_bounds__(block_size)
 
 /// Device memory for the partial sums of reductions, grown on demand and kept: a
 /// reduction then costs no allocation (cudaMalloc and cudaFree synchronise the device,
-/// tens of microseconds each, more than a capsule-sized reduction itself).
+/// tens of microseconds each, more than a capsule-sized reduction itself). One buffer
+/// per stream: reductions in two streams may run at the same time.
 template <class T>
 T* reduction_scratch(Index n)
 {
-    static DeviceBuffer<T> buffer;
+    static DeviceBuffer<T> buffers[max_stream_slots];
+    DeviceBuffer<T>& buffer = buffers[current_stream_slot()];
     if (buffer.size() < static_cast<std::size_t>(n))
         buffer = DeviceBuffer<T>(static_cast<std::size_t>(n));
     return buffer.data();
@@ -126,8 +129,8 @@ std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identi
     if (n_segments <= 0)
         return {};
     T* out = detail::reduction_scratch<T>(n_segments);
-    detail::segmented_reduce_kernel<<<static_cast<unsigned>(n_segments), detail::block_size>>>(
-        segment_length, identity, f, out);
+    detail::segmented_reduce_kernel<<<static_cast<unsigned>(n_segments), detail::block_size, 0,
+                                      detail::current_stream()>>>(segment_length, identity, f, out);
     CAPFLOW_CHECK_LAUNCH();
     return detail::scratch_to_host(out, n_segments);
 }
@@ -138,7 +141,7 @@ void for_each(Index n, F f)
     if (n <= 0)
         return;
     const auto n_blocks = static_cast<unsigned>((n + detail::block_size - 1) / detail::block_size);
-    detail::for_each_kernel<<<n_blocks, detail::block_size>>>(n, f);
+    detail::for_each_kernel<<<n_blocks, detail::block_size, 0, detail::current_stream()>>>(n, f);
     CAPFLOW_CHECK_LAUNCH();
 }
 
@@ -151,8 +154,8 @@ T reduce(Index n, T identity, F f)
     if (n_blocks > detail::max_reduce_blocks)
         n_blocks = detail::max_reduce_blocks;
     T* partial = detail::reduction_scratch<T>(n_blocks);
-    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(n, identity, f,
-                                                                                   partial);
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
+                            detail::current_stream()>>>(n, identity, f, partial);
     CAPFLOW_CHECK_LAUNCH();
     const std::vector<T> host = detail::scratch_to_host(partial, n_blocks);
     T sum = identity;
@@ -215,10 +218,11 @@ void reduce_into(Index n, T identity, F f, T* result)
     if (n_blocks < 1)
         n_blocks = 1;
     T* partial = detail::reduction_scratch<T>(n_blocks);
-    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size>>>(n, identity, f,
-                                                                                   partial);
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
+                            detail::current_stream()>>>(n, identity, f, partial);
     CAPFLOW_CHECK_LAUNCH();
-    detail::sum_partials_kernel<<<1, detail::block_size>>>(n_blocks, identity, partial, result);
+    detail::sum_partials_kernel<<<1, detail::block_size, 0, detail::current_stream()>>>(
+        n_blocks, identity, partial, result);
     CAPFLOW_CHECK_LAUNCH();
 }
 
@@ -227,8 +231,9 @@ template <class F>
 void PendingSum<T>::start(Index n, T identity, F f)
 {
     reduce_into(n, identity, f, m_device);
-    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(m_host, m_device, sizeof(T), cudaMemcpyDeviceToHost));
-    CAPFLOW_CUDA_CHECK(cudaEventRecord(m_done));
+    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(m_host, m_device, sizeof(T), cudaMemcpyDeviceToHost,
+                                       detail::current_stream()));
+    CAPFLOW_CUDA_CHECK(cudaEventRecord(m_done, detail::current_stream()));
 }
 
 #else
