@@ -24,7 +24,7 @@ if(TARGET capflow_metis)
 endif()
 
 add_library(capflow_ibm)
-capflow_device_sources(capflow_ibm ibm/coupling.cpp)
+capflow_device_sources(capflow_ibm ibm/coupling.cpp ibm/force_spreading.cpp)
 target_link_libraries(capflow_ibm PUBLIC capflow_core)
 
 add_library(capflow_parallel parallel/communicator.cpp parallel/decomposition.cpp)

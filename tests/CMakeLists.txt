@@ -74,7 +74,7 @@ set_tests_properties(cli.check_demo PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "active stages")
 
 # MPI tests: the same binaries on 1, 2 and 3 ranks (label mpi), one OpenMP thread per
-# rank so that atomic spreading adds in a fixed order.
+# rank (the ranks share the machine's cores).
 if(CAPFLOW_ENABLE_MPI)
   function(capflow_mpi_test name)
     cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;RANKS" ${ARGN})

@@ -82,6 +82,7 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
                                          fluid.slabs().local_count(),
                                          1},
       m_comm(fluid.communicator()), m_slabs(fluid.slabs()), m_delta(scene.numerics.delta),
+      m_spreading(m_delta, m_grid),
       m_rk4(scene.numerics.membrane_integrator == io::MembraneIntegrator::rk4),
       m_membrane(reference_mesh(*scene.capsule, m_units.a0),
                  parameters_of(*scene.capsule, m_units)),
@@ -97,7 +98,9 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
     for (Vec3& v : x)
         v += centre;
     m_x = DeviceBuffer<Vec3>(x);
+    // The range the first step's prepare() reads.
     m_z_range = std::make_unique<PendingZRange>();
+    start_z_range(*m_z_range, m_x.data(), n);
     m_force = DeviceBuffer<Vec3>(n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
@@ -212,12 +215,7 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     if (m_slabs.n_ranks > 1)
         broadcast_from(owner_rank);
 
-    Real* field = fluid.force_field();
-    if (m_spread_count > 0)
-        ibm::clear_slices(m_grid, m_spread_first, m_spread_count, field);
-    m_spread_first = m_reach_first;
-    m_spread_count = m_reach_count;
-    ibm::spread_forces(m_delta, m_grid, x, m_force.data(), n, field);
+    m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, fluid.force_field());
     start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
 }
 
@@ -235,10 +233,10 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
     // The range of the restored nodes, for this spreading and the next advance().
     start_z_range(*m_z_range, m_x.data(), n);
-    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta), m_spread_first,
-                  m_spread_count);
-    ibm::spread_forces(m_delta, m_grid, m_x.data(), m_force.data(), n, field);
-    fluid.set_forced_slices(m_spread_first, m_spread_count);
+    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta), m_reach_first,
+                  m_reach_count);
+    m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, field);
+    fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
 
 template <class Real>

@@ -1,5 +1,5 @@
 // The step that runs the capsule's coupling beside the unforced fluid slices gives the
-// step that runs them one after the other: populations and membrane nodes.
+// step that runs them one after the other, bitwise: populations and membrane nodes.
 #include "capflow/app/simulation.hpp"
 #include "capflow/io/scene.hpp"
 
@@ -13,7 +13,7 @@
 namespace capflow::app {
 namespace {
 
-TEST(OverlappedStep, EqualsTheCouplingThenTheFluidAcrossThePeriodicEnd)
+TEST(OverlappedStep, EqualsTheCouplingThenTheFluidBitwiseAcrossThePeriodicEnd)
 {
     // Released at z0 = 0.97 L, the capsule's reach wraps through the periodic end: the
     // forced slices are two runs, at both ends of the lattice, and the unforced slices
@@ -43,25 +43,23 @@ t_star_end = 1.0
         overlapped.advance();
         in_sequence.advance_in_sequence();
     }
-    // The spreading adds into cells with atomics, in an order that varies with the
-    // threads (and on the GPU): the two runs then differ by re-associated sums, 1e-15 in
-    // the populations and 1e-13 in the node positions (measured, 2 threads, 150 steps).
-    // Coupling that read or wrote out of order would differ by the spread force itself:
-    // forcing the slices before the coupling gives 1e-4 and 6e-3. With one thread the
-    // runs are bitwise equal.
+    // Every stage is deterministic (the spreading adds in fixed point), so the two runs
+    // agree bitwise on any thread count. Coupling that read or wrote out of order would
+    // differ by the spread force itself: forcing the slices before the coupling gives
+    // 1e-4 in the populations and 6e-3 in the node positions.
     const std::vector<double> f = overlapped.fluid().slab_populations();
     const std::vector<double> g = in_sequence.fluid().slab_populations();
     ASSERT_EQ(f.size(), g.size());
     double population_difference = 0.0;
     for (std::size_t i = 0; i < f.size(); ++i)
         population_difference = std::max(population_difference, std::abs(f[i] - g[i]));
-    EXPECT_LE(population_difference, 1e-12);
+    EXPECT_EQ(population_difference, 0.0);
     const std::vector<Vec3> x = overlapped.capsule()->positions();
     const std::vector<Vec3> y = in_sequence.capsule()->positions();
     double node_difference = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i)
         node_difference = std::max(node_difference, norm(x[i] - y[i]));
-    EXPECT_LE(node_difference, 1e-10);
+    EXPECT_EQ(node_difference, 0.0);
     // The capsule felt the flow: its nodes are no longer where they started.
     EXPECT_GT(overlapped.capsule()->sample().z_over_D, 0.97 * 8.0 / 5.0);
 }

@@ -2,9 +2,11 @@
 // interpolated exactly, and the two operators adjoint (the coupling does no work).
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/ibm/coupling.hpp"
+#include "capflow/ibm/force_spreading.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -40,7 +42,8 @@ TEST_P(Coupling, SpreadingConservesForceAndTorque)
     const Nodes nodes = random_nodes(200);
     DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
     DeviceBuffer<double> field(std::vector<double>(3 * n_cells, 0.0));
-    spread_forces(GetParam(), grid, x.data(), f.data(), 200, field.data());
+    ForceSpreading<double>(GetParam(), grid)
+        .spread(x.data(), f.data(), 200, 0, grid.nz, field.data());
     const std::vector<double> h = field.to_host();
     Vec3 total, torque, total_nodes, torque_nodes;
     for (Index c = 0; c < n_cells; ++c) {
@@ -83,12 +86,96 @@ TEST_P(Coupling, InterpolationIsExactForLinearFieldsAndAdjointToSpreading)
         node_power += dot(got[i], nodes.f[i]);
     }
     DeviceBuffer<double> spread(std::vector<double>(3 * n_cells, 0.0));
-    spread_forces(GetParam(), grid, x.data(), f.data(), 50, spread.data());
+    ForceSpreading<double>(GetParam(), grid)
+        .spread(x.data(), f.data(), 50, 0, grid.nz, spread.data());
     const std::vector<double> s = spread.to_host();
     double field_power = 0.0;
     for (Index i = 0; i < 3 * n_cells; ++i)
         field_power += u[i] * s[i];
     EXPECT_NEAR(node_power, field_power, 1e-12 * 50);
+}
+
+/// The spread of `nodes` in the given node order into a zero field.
+template <class Real>
+std::vector<Real> spread_in_order(DeltaKind kind, const Nodes& nodes, const std::vector<int>& order,
+                                  int z_first, int n_z)
+{
+    Nodes ordered;
+    for (const int i : order) {
+        ordered.x.push_back(nodes.x[i]);
+        ordered.f.push_back(nodes.f[i]);
+    }
+    DeviceBuffer<Vec3> x(ordered.x), f(ordered.f);
+    DeviceBuffer<Real> field(std::vector<Real>(3 * n_cells, Real(0)));
+    ForceSpreading<Real>(kind, grid)
+        .spread(x.data(), f.data(), static_cast<Index>(order.size()), z_first, n_z, field.data());
+    return field.to_host();
+}
+
+TEST_P(Coupling, SpreadingIsTheSameBitwiseInAnyNodeOrderAndExactToTheFixedPointUnit)
+{
+    // Floating-point adds in another order change the last bits (the atomic adds of
+    // threads arrive in any order); the fixed-point sums must not. 400 nodes in 4x4x4
+    // stencils overlap in many cells. Reference: the sums in long double on the host.
+    const Nodes nodes = random_nodes(400);
+    std::vector<int> forward(400), backward(400);
+    for (int i = 0; i < 400; ++i) {
+        forward[i] = i;
+        backward[i] = 399 - i;
+    }
+    const std::vector<double> a = spread_in_order<double>(GetParam(), nodes, forward, 0, grid.nz);
+    const std::vector<double> b = spread_in_order<double>(GetParam(), nodes, backward, 0, grid.nz);
+    EXPECT_EQ(a, b);
+    std::vector<long double> exact(3 * n_cells, 0.0L);
+    double bound = 0.0;
+    for (int i = 0; i < 400; ++i) {
+        bound += std::abs(nodes.f[i].x) + std::abs(nodes.f[i].y) + std::abs(nodes.f[i].z);
+        const LatticeGrid g = grid;
+        for_stencil(GetParam(), g, nodes.x[i], [&](Index cell, double w) {
+            exact[cell] += static_cast<long double>(w * nodes.f[i].x);
+            exact[n_cells + cell] += static_cast<long double>(w * nodes.f[i].y);
+            exact[2 * n_cells + cell] += static_cast<long double>(w * nodes.f[i].z);
+        });
+    }
+    // Each of at most 400 contributions to a cell is rounded by half a unit, and the unit
+    // is at most B 2^-61; the final conversion to double adds one rounding of the sum.
+    const double unit = std::ldexp(bound, -61);
+    for (Index c = 0; c < 3 * n_cells; ++c) {
+        const double e = static_cast<double>(exact[c]);
+        ASSERT_LE(std::abs(a[c] - e), 400 * 0.5 * unit + 1.2e-16 * std::abs(e)) << "entry " << c;
+    }
+}
+
+TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSpread)
+{
+    // Nodes at z in [-3.5, 3.5) reach slices -6 .. 5, i.e. 10 .. 15 and 0 .. 5; moved by
+    // +8 they reach slices 2 .. 13. After the second spread, slices 14, 15, 0 and 1 (the
+    // first spread's only) must hold no force.
+    Nodes nodes = random_nodes(20);
+    for (Vec3& p : nodes.x)
+        p.z -= 7.5;
+    DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
+    DeviceBuffer<float> field(std::vector<float>(3 * n_cells, 0.0f));
+    ForceSpreading<float> spreading(DeltaKind::peskin4, grid);
+    spreading.spread(x.data(), f.data(), 20, -6, 12, field.data());
+    const Index n_slice = grid.nx * grid.ny;
+    const auto slice_force = [&](const std::vector<float>& h, Index k) {
+        double sum = 0.0;
+        for (Index c = k * n_slice; c < (k + 1) * n_slice; ++c)
+            sum += std::abs(h[c]) + std::abs(h[n_cells + c]) + std::abs(h[2 * n_cells + c]);
+        return sum;
+    };
+    std::vector<float> h = field.to_host();
+    EXPECT_GT(slice_force(h, 15), 0.0);
+    EXPECT_GT(slice_force(h, 0), 0.0);
+    for (Vec3& p : nodes.x)
+        p.z += 8.0;
+    x.copy_from_host(nodes.x);
+    spreading.spread(x.data(), f.data(), 20, 2, 12, field.data());
+    h = field.to_host();
+    for (const Index k : {14, 15, 0, 1})
+        EXPECT_EQ(slice_force(h, k), 0.0) << "slice " << k;
+    EXPECT_GT(slice_force(h, 8), 0.0);
 }
 
 TEST(CouplingSlices, ClearWrapsThroughThePeriodicEnd)

@@ -94,7 +94,7 @@ TEST(Checkpoint, RestartIsBitwiseAndWorksOnAnotherRankCount)
     // 60 steps straight against 30 + checkpoint + 30, on this rank count; and the same
     // checkpoint continued on one rank (Communicator::self). The fluid's mass sums are
     // per slice in global order and the capsule is owned by one rank, so all of these
-    // are bitwise equal (one OpenMP thread: atomic spreading in node order).
+    // are bitwise equal (the spreading adds in fixed point, in any order).
     const io::Scene scene = io::parse_scene(scene_text, "c.toml");
     const std::string path = scratch("restart.h5");
     Simulation<double> straight(scene);

@@ -11,6 +11,7 @@
 #include "capflow/app/fluid_simulation.hpp"
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/ibm/coupling.hpp"
+#include "capflow/ibm/force_spreading.hpp"
 #include "capflow/membrane/membrane.hpp"
 
 #include <memory>
@@ -83,13 +84,13 @@ private:
     parallel::Communicator& m_comm;
     parallel::SlabDecomposition m_slabs;
     ibm::DeltaKind m_delta;
+    ibm::ForceSpreading<Real> m_spreading;
     bool m_rk4;
     membrane::Membrane m_membrane;
     double m_axis_x, m_axis_y;
     DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
-    DeviceBuffer<Real> m_velocity;              ///< 3 n_cells, valid only in the slab being used
-    int m_reach_first = 0, m_reach_count = 0;   ///< this step's slices (prepare)
-    int m_spread_first = 0, m_spread_count = 0; ///< where the force field is not zero
+    DeviceBuffer<Real> m_velocity;            ///< 3 n_cells, valid only in the slab being used
+    int m_reach_first = 0, m_reach_count = 0; ///< this step's slices (prepare)
     std::unique_ptr<PendingZRange> m_z_range;
     std::vector<std::string> m_stages;
 };

@@ -1,0 +1,48 @@
+#pragma once
+/// Spreading of the membrane's node forces into the Guo force field (Peskin 2002):
+/// f(cell) = sum over nodes of delta(x_cell - X_node) F_node, with the weights of the
+/// interpolation (ibm/coupling.hpp), so spreading and interpolation are adjoint.
+///
+/// A cell is shared by the stencils of many nodes, so the sums are accumulated with
+/// atomic adds, and floating-point atomics add in whatever order the threads arrive:
+/// the field would change in its last bits from run to run. Here the contributions are
+/// rounded to 64-bit fixed point first and added as integers, which is associative, so
+/// the field is the same bitwise for any order, thread count or device. The fixed-point
+/// unit is a power of two chosen each step from B = sum over nodes of |F|_1, which
+/// bounds every cell's sum: unit = 2^(e - 61) with 2^e <= B, so no sum overflows and
+/// each contribution is exact to B 2^-62 (4e-19 B) - finer than fp64 for every cell
+/// that holds more than a thousandth of the total force. The technique is that of the
+/// fixed-point force accumulation of GPU molecular dynamics (Le Grand, Goetz & Walker,
+/// Comput. Phys. Commun. 184, 2013).
+
+#include "capflow/core/device_buffer.hpp"
+#include "capflow/core/vec3.hpp"
+#include "capflow/ibm/delta.hpp"
+#include "capflow/ibm/stencil.hpp"
+
+namespace capflow::ibm {
+
+template <class Real>
+class ForceSpreading {
+public:
+    ForceSpreading(DeltaKind kind, const LatticeGrid& grid);
+
+    /// Sets the force field (SoA x, y, z of grid.n_cells()) to the spread of the node
+    /// forces in the global slices z_first .. z_first + n_z - 1 (mod nz) that this rank
+    /// holds, and to zero in the slices the last spread() wrote. The slices must hold
+    /// every node's stencil; elsewhere the field is not touched (it stays zero).
+    void spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first, int n_z,
+                Real* force_field);
+
+private:
+    DeltaKind m_kind;
+    LatticeGrid m_grid;
+    DeviceBuffer<unsigned long long> m_sums; ///< fixed-point sums of the slices, zero between calls
+    DeviceBuffer<double> m_bound;            ///< B of the current spread
+    int m_last_first = 0, m_last_count = 0;
+};
+
+extern template class ForceSpreading<float>;
+extern template class ForceSpreading<double>;
+
+} // namespace capflow::ibm

@@ -1,0 +1,101 @@
+#include "capflow/ibm/force_spreading.hpp"
+
+#include "capflow/core/atomic.hpp"
+#include "capflow/core/launch.hpp"
+#include "capflow/ibm/coupling.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace capflow::ibm {
+
+namespace {
+
+/// Fixed-point units per force unit for the bound B: 2^(61 - e), 2^e <= B < 2^(e+1), so
+/// |contribution| <= B maps below 2^62 and a cell's sum of them stays below 2^63.
+CAPFLOW_HD inline double fixed_point_scale(double bound)
+{
+    return bound > 0.0 && std::isfinite(bound) ? std::ldexp(1.0, 61 - std::ilogb(bound)) : 1.0;
+}
+
+/// A contribution in fixed point, as the two's-complement bits the integer adds use
+/// (unsigned: wrap-around addition is defined, and the final sum fits a signed value).
+CAPFLOW_HD inline unsigned long long to_fixed(double value, double scale)
+{
+    return static_cast<unsigned long long>(static_cast<long long>(std::llrint(value * scale)));
+}
+
+} // namespace
+
+template <class Real>
+ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid)
+    : m_kind(kind), m_grid(grid), m_bound(1)
+{
+}
+
+template <class Real>
+void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first,
+                                  int n_z, Real* force_field)
+{
+    const LatticeGrid g = m_grid;
+    if (n_z > g.nz) {
+        z_first = 0;
+        n_z = g.nz;
+    }
+    const Index n_slice = static_cast<Index>(g.nx) * g.ny;
+    const Index n_box = n_slice * n_z;
+    if (m_sums.size() < static_cast<std::size_t>(3 * n_box)) {
+        m_sums = DeviceBuffer<unsigned long long>(static_cast<std::size_t>(3 * n_box));
+        fill(m_sums.data(), static_cast<Index>(m_sums.size()), 0ULL);
+    }
+    if (m_last_count > 0)
+        clear_slices(g, m_last_first, m_last_count, force_field);
+    m_last_first = z_first;
+    m_last_count = n_z;
+
+    double* bound = m_bound.data();
+    reduce_into(
+        n_nodes, 0.0,
+        [=] CAPFLOW_HD(Index i) {
+            return std::fabs(force[i].x) + std::fabs(force[i].y) + std::fabs(force[i].z);
+        },
+        bound);
+    unsigned long long* sums = m_sums.data();
+    const DeltaKind kind = m_kind;
+    for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
+        const double scale = fixed_point_scale(*bound);
+        const Vec3 f = force[node];
+        for_stencil(kind, g, x[node], [&](Index cell, double w) {
+            // The cell's place in the slices spread into.
+            const int global = static_cast<int>(cell / n_slice) - g.ghost + g.z_begin;
+            const Index box =
+                static_cast<Index>(wrap(global - z_first, g.nz)) * n_slice + cell % n_slice;
+            atomic_add(sums + box, to_fixed(w * f.x, scale));
+            atomic_add(sums + n_box + box, to_fixed(w * f.y, scale));
+            atomic_add(sums + 2 * n_box + box, to_fixed(w * f.z, scale));
+        });
+    });
+    // Back to the field's precision; the sums are left zero for the next spread.
+    const Index n = g.n_cells();
+    for_each(n_box, [=] CAPFLOW_HD(Index box) {
+        const int k = g.local_slice(z_first + static_cast<int>(box / n_slice));
+        if (k < 0)
+            return;
+        const Index cell = static_cast<Index>(k) * n_slice + box % n_slice;
+        const double b = *bound;
+        // A blown-up force (B not finite) reaches the fluid as NaN, where it is watched.
+        const double unit = std::isfinite(b) ? 1.0 / fixed_point_scale(b)
+                                             : std::numeric_limits<double>::quiet_NaN();
+        for (int d = 0; d < 3; ++d) {
+            unsigned long long& sum = sums[d * n_box + box];
+            force_field[d * n + cell] =
+                static_cast<Real>(static_cast<double>(static_cast<long long>(sum)) * unit);
+            sum = 0;
+        }
+    });
+}
+
+template class ForceSpreading<float>;
+template class ForceSpreading<double>;
+
+} // namespace capflow::ibm
