@@ -44,12 +44,6 @@ void padded_slices(const ZRange& r, double pad, int& first, int& count)
     count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
 }
 
-/// y = x + s k over n nodes.
-void add_scaled(const Vec3* x, double s, const Vec3* k, Vec3* y, Index n)
-{
-    for_each(n, [=] CAPFLOW_HD(Index i) { y[i] = x[i] + s * k[i]; });
-}
-
 } // namespace
 
 struct PendingZRange {
@@ -104,7 +98,6 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
     m_force = DeviceBuffer<Vec3>(n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
-    m_trial = DeviceBuffer<Vec3>(n);
     m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_grid.n_cells()));
     fill(m_velocity.data(), static_cast<Index>(m_velocity.size()), Real(0));
 
@@ -124,9 +117,9 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
 }
 
 template <class Real>
-void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u) const
+void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u, const Vec3* k, double s) const
 {
-    ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes());
+    ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes(), k, s);
     if (m_slabs.n_ranks > 1) {
         // Each rank interpolated from the cells it holds: the sum is the velocity.
         std::vector<Vec3> host(static_cast<std::size_t>(m_membrane.n_nodes()));
@@ -188,14 +181,11 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     Vec3* x = m_x.data();
     if (m_rk4) {
         Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
-        Vec3* trial = m_trial.data();
+        // Stage j interpolates at x + c_j k_(j-1), computed in the interpolation itself.
         interpolate(x, k1);
-        add_scaled(x, 0.5, k1, trial, n);
-        interpolate(trial, k2);
-        add_scaled(x, 0.5, k2, trial, n);
-        interpolate(trial, k3);
-        add_scaled(x, 1.0, k3, trial, n);
-        interpolate(trial, k4);
+        interpolate(x, k2, k1, 0.5);
+        interpolate(x, k3, k2, 0.5);
+        interpolate(x, k4, k3, 1.0);
         for_each(n, [=] CAPFLOW_HD(Index i) {
             x[i] += (1.0 / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         });

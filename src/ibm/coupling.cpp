@@ -8,12 +8,13 @@ namespace capflow::ibm {
 
 template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
-                          const Vec3* x, Vec3* u, Index n_nodes)
+                          const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k, double s)
 {
     const Index n = grid.n_cells();
     for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
+        const Vec3 p = k ? x[node] + s * k[node] : x[node];
         Vec3 sum;
-        for_stencil(kind, grid, x[node], [&](Index cell, double w) {
+        for_stencil(kind, grid, p, [&](Index cell, double w) {
             sum += w * Vec3{static_cast<double>(velocity[cell]),
                             static_cast<double>(velocity[n + cell]),
                             static_cast<double>(velocity[2 * n + cell])};
@@ -42,7 +43,7 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
     template void interpolate_velocity<Real>(DeltaKind, const LatticeGrid&, const Real*,           \
-                                             const Vec3*, Vec3*, Index);                           \
+                                             const Vec3*, Vec3*, Index, const Vec3*, double);      \
     template void clear_slices<Real>(const LatticeGrid&, int, int, Real*);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)

@@ -60,7 +60,7 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
     m_triangle_force = DeviceBuffer<Vec3>(3 * m_mesh.triangles.size());
     m_hinge_force = DeviceBuffer<Vec3>(4 * hinges.size());
     m_volume_gradient = DeviceBuffer<Vec3>(m_mesh.nodes.size());
-    m_projection_sums = DeviceBuffer<double>(2);
+    m_projection_sums = DeviceBuffer<ProjectionSums>(1);
 }
 
 void Membrane::project_volume(Vec3* x)
@@ -69,28 +69,33 @@ void Membrane::project_volume(Vec3* x)
     const int* t_offset = m_triangle_offset.data();
     const int* t_entries = m_triangle_entries.data();
     Vec3* gradient = m_volume_gradient.data();
+    // Coordinates relative to node 0: V and its gradient do not depend on the origin
+    // (a node's one-ring is a closed loop), and near the origin the triple products lose
+    // no digits to the capsule's distance from the lattice's corner (z ~ 300 cells).
     for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+        const Vec3 origin = x[0];
         Vec3 g;
         for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
             const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
-            g += cross(x[tri[3 * t + (slot + 1) % 3]], x[tri[3 * t + (slot + 2) % 3]]);
+            g += cross(x[tri[3 * t + (slot + 1) % 3]] - origin,
+                       x[tri[3 * t + (slot + 2) % 3]] - origin);
         }
         gradient[i] = (1.0 / 6.0) * g;
     });
-    // |dV/dx|^2 and 6 V stay on the device: the projection costs no host round trip.
-    double* norm2 = m_projection_sums.data();
-    double* six_volume = norm2 + 1;
+    // |dV/dx|^2 and 6 V in one pass over the nodes, left on the device (no host round
+    // trip). Each triangle's triple product x_a . (x_b x x_c) appears once per corner in
+    // sum_i x_i . (6 g_i), so 6 V = 2 sum_i x_i . g_i.
+    ProjectionSums* sums = m_projection_sums.data();
     reduce_into(
-        n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return dot(gradient[i], gradient[i]); }, norm2);
-    reduce_into(
-        n_triangles(), 0.0,
-        [=] CAPFLOW_HD(Index t) {
-            return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
+        n_nodes(), ProjectionSums{0.0, 0.0},
+        [=] CAPFLOW_HD(Index i) {
+            return ProjectionSums{dot(gradient[i], gradient[i]),
+                                  2.0 * dot(x[i] - x[0], gradient[i])};
         },
-        six_volume);
+        sums);
     const double v0 = m_reference_volume;
     for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
-        const double step = (v0 - *six_volume / 6.0) / *norm2;
+        const double step = (v0 - sums->six_volume / 6.0) / sums->gradient_norm2;
         x[i] += step * gradient[i];
     });
 }

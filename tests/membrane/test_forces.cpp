@@ -105,6 +105,39 @@ double inflation_pressure(const MembraneLaw& law, int level, double eta)
     return work / (3.0 * enclosed_volume(x, reference));
 }
 
+/// Relative volume error of x after `projections` volume projections.
+double volume_error_after(Membrane& m, const std::vector<Vec3>& x, int projections)
+{
+    DeviceBuffer<Vec3> xd(x);
+    for (int p = 0; p < projections; ++p)
+        m.project_volume(xd.data());
+    return std::abs(m.volume(xd.data()) / m.reference_volume() - 1.0);
+}
+
+TEST(VolumeProjection, ConvergesQuadraticallyWhereTheCapsuleSitsOnTheLattice)
+{
+    // A level-3 sphere of radius 8 cells, randomly deformed and inflated by 0.6 % in
+    // volume, at the lattice position of the paper's capsule (z ~ 300). One Newton step
+    // along dV/dx leaves a residual of second order: for a sphere e1 = e0^2 / 3, so
+    // e0^2 bounds it with a factor 3 for the deformation (measured: 8.5e-3, 2.4e-5,
+    // 1.8e-10). The third step reaches the round-off of the volume diagnostic, which
+    // sums triple products of absolute coordinates (~300^3 each; measured 5e-14).
+    const TriangleMesh reference = icosphere(3, 8.0);
+    MembraneParameters p;
+    Membrane m(reference, p);
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2);
+    std::vector<Vec3> x = reference.nodes;
+    for (Vec3& v : x)
+        v = 1.002 * v + Vec3{noise(rng), noise(rng), noise(rng)} + Vec3{40.5, 39.5, 300.25};
+    const double e0 = volume_error_after(m, x, 0);
+    ASSERT_GT(e0, 1e-3);
+    const double e1 = volume_error_after(m, x, 1);
+    EXPECT_LT(e1, e0 * e0);
+    EXPECT_LT(volume_error_after(m, x, 2), e1 * e1);
+    EXPECT_LT(volume_error_after(m, x, 3), 1e-12);
+}
+
 TEST(MembraneForces, InflatedSphereFollowsLaplace)
 {
     // Laplace: p = 2 tau(eta, eta) / (eta a0). A uniform dilation is a uniform strain,

@@ -74,8 +74,9 @@ public:
 private:
     /// Node positions and forces from `root` to every rank.
     void broadcast_from(int root);
-    /// Velocity at the nodes x: this rank's cells, summed over the ranks.
-    void interpolate(const Vec3* x, Vec3* u) const;
+    /// Velocity at the nodes x + s k (x if k is null): this rank's cells, summed over
+    /// the ranks.
+    void interpolate(const Vec3* x, Vec3* u, const Vec3* k = nullptr, double s = 0.0) const;
 
     io::Scene m_scene;
     io::LatticeUnits m_units;
@@ -88,7 +89,7 @@ private:
     bool m_rk4;
     membrane::Membrane m_membrane;
     double m_axis_x, m_axis_y;
-    DeviceBuffer<Vec3> m_x, m_force, m_k[4], m_trial;
+    DeviceBuffer<Vec3> m_x, m_force, m_k[4];
     DeviceBuffer<Real> m_velocity;            ///< 3 n_cells, valid only in the slab being used
     int m_reach_first = 0, m_reach_count = 0; ///< this step's slices (prepare)
     std::unique_ptr<PendingZRange> m_z_range;

@@ -17,10 +17,13 @@
 
 namespace capflow::ibm {
 
-/// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells).
+/// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells),
+/// at the positions x[node] + s k[node] (an explicit Runge-Kutta stage; x alone when k is
+/// null), so that a stage's trial positions need no pass of their own.
 template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
-                          const Vec3* x, Vec3* u, Index n_nodes);
+                          const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k = nullptr,
+                          double s = 0.0);
 
 /// Zeroes the three components of the field in the global slices z_first .. z_first +
 /// n_z - 1 (modulo nz) that this rank holds.

@@ -28,6 +28,16 @@ struct MembraneEnergy {
     double total() const { return strain + bending + volume; }
 };
 
+/// The two sums of the volume projection, reduced together (a monoid under +).
+struct ProjectionSums {
+    double gradient_norm2; ///< |dV/dx|^2
+    double six_volume;     ///< 6 V
+    CAPFLOW_HD ProjectionSums operator+(const ProjectionSums& o) const
+    {
+        return {gradient_norm2 + o.gradient_norm2, six_volume + o.six_volume};
+    }
+};
+
 class Membrane {
 public:
     /// The mesh as given is the stress-free reference shape.
@@ -68,10 +78,10 @@ private:
     DeviceBuffer<double> m_theta0; ///< spontaneous angle per hinge
     DeviceBuffer<int> m_triangle_offset, m_triangle_entries;
     DeviceBuffer<int> m_hinge_offset, m_hinge_entries;
-    DeviceBuffer<Vec3> m_triangle_force;    ///< 3 per triangle (slot order)
-    DeviceBuffer<Vec3> m_hinge_force;       ///< 4 per hinge
-    DeviceBuffer<Vec3> m_volume_gradient;   ///< per node
-    DeviceBuffer<double> m_projection_sums; ///< |dV/dx|^2 and 6 V of project_volume
+    DeviceBuffer<Vec3> m_triangle_force;            ///< 3 per triangle (slot order)
+    DeviceBuffer<Vec3> m_hinge_force;               ///< 4 per hinge
+    DeviceBuffer<Vec3> m_volume_gradient;           ///< per node
+    DeviceBuffer<ProjectionSums> m_projection_sums; ///< of project_volume
 };
 
 } // namespace capflow::membrane
