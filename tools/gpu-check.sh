@@ -97,10 +97,11 @@ fi
 step "CPU and GPU runs of a capsule scene (fp64)"
 build/gpu/src/capflow run .carry/reference/capsule_short.toml --out "$out/capsule-gpu" | tail -2
 # Spreading adds with atomics in a different order on each backend: round-off
-# differences that the capsule's dynamics carry along. Two CPU runs with 2 OpenMP
-# threads (atomics in a different order each time) differ by up to 5e-9 over these
-# 1600 steps; the GPU reorders every stencil sum, so 1e-7 (20 times that) is the bound,
-# set before any GPU run.
+# differences that the capsule's dynamics carry along. Before the spreading became
+# deterministic, two CPU runs with 2 OpenMP threads (atomics in another order each time)
+# differed by up to 5e-9 over these 1600 steps: that is how far the dynamics carry
+# round-off of 1e-16. The GPU differs from the CPU by reduction order and FMA
+# contraction at every step, so 1e-7 (20 times that) is the bound, set before any GPU run.
 $py tools/compare_runs.py .carry/reference/capsule-cpu "$out/capsule-gpu" --tol 1e-7 > "$out/compare-capsule.txt" || true
 record "CPU vs GPU capsule (fp64)" "$(tail -1 "$out/compare-capsule.txt")"
 
@@ -150,6 +151,22 @@ if cmp -s "$out/restart-a/timeseries.csv" "$out/restart-b/timeseries.csv" && \
   record "GPU restart (2 ranks -> 1 rank)" "timeseries and profiles bitwise equal"
 else
   record "GPU restart (2 ranks -> 1 rank)" "$($py tools/compare_runs.py "$out/restart-a" "$out/restart-b" --tol 1e-12 | tail -1)"
+fi
+
+step "Nsight Compute: the bytes the fused kernel moves (paper's lattice, fp32 and fp64)"
+if command -v ncu > /dev/null && [[ "$dry" != 1 ]]; then
+  for prec in fp32 fp64; do
+    timeout 180 ncu --clock-control none --kernel-name-base demangled \
+      --kernel-name regex:launch_stream_collide --launch-skip 5 --launch-count 1 \
+      --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
+      build/gpu/src/capflow bench --diameter 80 --length 320 --collision trt --wall bouzidi \
+      --kernel specialised --precision $prec --steps 4 --repeats 1 --warmup 2 \
+      > "$out/ncu-$prec.txt" 2>&1 || true
+    record "ncu fused kernel $prec (DRAM read, write, time)" \
+      "$(grep -E 'dram__bytes_(read|write).sum|gpu__time_duration.sum' "$out/ncu-$prec.txt" | awk '{print $(NF-1), $NF}' | tr '\n' ' ')"
+  done
+else
+  record "ncu" "not run (no ncu, or a dry run)"
 fi
 
 step "more benchmarks: BGK, MRT, a 51 M-fluid-cell lattice"
