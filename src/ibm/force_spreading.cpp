@@ -48,7 +48,11 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
         m_sums = DeviceBuffer<unsigned long long>(static_cast<std::size_t>(3 * n_box));
         fill(m_sums.data(), static_cast<Index>(m_sums.size()), 0ULL);
     }
-    if (m_last_count > 0)
+    // The conversion below writes every slice of this spread, so the last spread's
+    // slices need clearing only where they differ (most steps they do not: the range
+    // moves by a slice every few steps).
+    const bool same_slices = m_last_count == n_z && wrap(m_last_first - z_first, g.nz) == 0;
+    if (m_last_count > 0 && !same_slices)
         clear_slices(g, m_last_first, m_last_count, force_field);
     m_last_first = z_first;
     m_last_count = n_z;

@@ -176,6 +176,16 @@ TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSprea
     for (const Index k : {14, 15, 0, 1})
         EXPECT_EQ(slice_force(h, k), 0.0) << "slice " << k;
     EXPECT_GT(slice_force(h, 8), 0.0);
+    // Moved by half a cell into the same slices, no clearing pass runs: the field must
+    // still be the spread of the new positions alone, as a fresh spreading gives it.
+    for (Vec3& p : nodes.x)
+        p.z += 0.5;
+    x.copy_from_host(nodes.x);
+    spreading.spread(x.data(), f.data(), 20, 2, 12, field.data());
+    DeviceBuffer<float> fresh(std::vector<float>(3 * n_cells, 0.0f));
+    ForceSpreading<float>(DeltaKind::peskin4, grid)
+        .spread(x.data(), f.data(), 20, 2, 12, fresh.data());
+    EXPECT_EQ(field.to_host(), fresh.to_host());
 }
 
 TEST(CouplingSlices, ClearWrapsThroughThePeriodicEnd)
