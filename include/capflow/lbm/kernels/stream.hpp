@@ -99,18 +99,31 @@ struct RuntimeWallRule {
     }
 };
 
-/// Gathers the 19 pre-collision populations of a fluid cell.
+/// A cell's coordinates in the box and its node in the slice tables.
+struct CellPlace {
+    Index x, y, z, slice_node;
+};
+
+/// The place of a cell, from two 32-bit divisions: the GPU emulates 64-bit integer
+/// division in ~100 instructions, 32-bit in ~20, and the fused kernel needs this for
+/// every cell (a rank's lattice holds fewer than 2^32 cells: Lattice checks).
+CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
+{
+    const auto c = static_cast<std::uint32_t>(cell);
+    const auto nx = static_cast<std::uint32_t>(s.nx), ny = static_cast<std::uint32_t>(s.ny);
+    const std::uint32_t row = c / nx, z = row / ny;
+    const std::uint32_t x = c - row * nx, y = row - z * ny;
+    return {x, y, z, x + static_cast<Index>(nx) * y};
+}
+
+/// Gathers the 19 pre-collision populations of a fluid cell at place p.
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
-                            Real (&g)[n_velocities])
+                            const CellPlace& p, Real (&g)[n_velocities])
 {
     const LatticeShape& s = v.shape;
     const Index n = v.n_cells;
-    const Index x = cell % s.nx;
-    const Index rest = cell / s.nx;
-    const Index y = rest % s.ny;
-    const Index z = rest / s.ny;
-    const Index slice_node = x + s.nx * y;
+    const Index x = p.x, y = p.y, z = p.z, slice_node = p.slice_node;
     const bool boundary = v.kind[slice_node] == 2;
     g[0] = f[cell];
     if (!boundary && x > 0 && x < s.nx - 1 && y > 0 && y < s.ny - 1 && z > 0 && z < s.nz - 1) {
@@ -135,6 +148,14 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
             g[q] = f[q * n + neighbour(s, x, y, z, -cx(q), -cy(q), -cz(q))];
         }
     }
+}
+
+/// The same, locating the cell itself.
+template <class WallRule, class Real>
+CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
+                            Real (&g)[n_velocities])
+{
+    pull<WallRule>(f, v, cell, locate(v.shape, cell), g);
 }
 
 } // namespace capflow::lbm

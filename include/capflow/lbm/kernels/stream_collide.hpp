@@ -25,11 +25,11 @@ struct StreamCollideCell {
 
     CAPFLOW_HD void operator()(Index cell) const
     {
-        const Index slice_node = cell % lattice.shape.n_slice();
-        if (lattice.kind[slice_node] == 0)
+        const CellPlace place = locate(lattice.shape, cell);
+        if (lattice.kind[place.slice_node] == 0)
             return;
         Real g[n_velocities];
-        pull<WallRule>(f_in, lattice, cell, g);
+        pull<WallRule>(f_in, lattice, cell, place, g);
         Real gx = fx, gy = fy, gz = fz;
         if constexpr (field == ForceField::per_cell) {
             const Index n = lattice.n_cells;
