@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#if !defined(CAPFLOW_USE_CUDA)
+#include <omp.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -135,6 +139,21 @@ TEST(Launch, ReduceRepeatsBitwise)
     EXPECT_EQ(first, second);
     EXPECT_NEAR(first, 14.14143, 1e-4); // harmonic number H_n = ln n + 0.5772 + 1/(2n)
 }
+
+#if !defined(CAPFLOW_USE_CUDA)
+TEST(Launch, ReduceIsTheSameBitwiseOnAnyThreadCount)
+{
+    // The harmonic sum is not associative in floating point: chunking by thread would
+    // change its last bits between 1 and 3 threads; fixed chunks must not.
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const double one = harmonic_sum(777777);
+    omp_set_num_threads(3);
+    const double three = harmonic_sum(777777);
+    omp_set_num_threads(threads);
+    EXPECT_EQ(one, three);
+}
+#endif
 
 TEST(Launch, ReduceIntoLeavesTheExactSumOnTheDevice)
 {

@@ -3,7 +3,7 @@
 ///
 /// for_each(n, f) calls f(i) for i in [0, n): one CUDA thread per index with the
 /// CUDA backend, an OpenMP loop otherwise. reduce(n, identity, f) sums f(i) in a
-/// fixed order for a given backend, size and thread count, so results repeat
+/// fixed order for a given backend and size (not the thread count), so results repeat
 /// bitwise from run to run. f is a functor or a CAPFLOW_HD lambda captured by value.
 
 #include "capflow/core/config.hpp"
@@ -11,16 +11,13 @@
 #include "capflow/core/error.hpp"
 #include "capflow/core/stream.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #if defined(CAPFLOW_USE_CUDA) && !defined(__CUDACC__)
 // With the CUDA backend, a source that launches kernels must be compiled by nvcc:
 // list it in its target's device sources (capflow_device_sources).
 #error "capflow/core/launch.hpp needs nvcc in a CUDA build"
-#endif
-
-#if !defined(CAPFLOW_USE_CUDA)
-#include <omp.h>
 #endif
 
 namespace capflow {
@@ -264,18 +261,19 @@ std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identi
 template <class T, class F>
 T reduce(Index n, T identity, F f)
 {
-    // One contiguous chunk per thread, partial sums added in thread order: deterministic.
-    const int n_threads = omp_get_max_threads();
-    std::vector<T> partial(static_cast<std::size_t>(n_threads), identity);
-#pragma omp parallel num_threads(n_threads)
-    {
-        const int thread = omp_get_thread_num();
-        const Index begin = n * thread / n_threads;
-        const Index end = n * (thread + 1) / n_threads;
+    // Fixed chunks summed in index order, their sums added in chunk order: the result
+    // depends on n alone, not on the thread count (a run repeats bitwise on any number
+    // of cores).
+    constexpr Index chunk = 4096;
+    const Index n_chunks = n > 0 ? (n + chunk - 1) / chunk : 0;
+    std::vector<T> partial(static_cast<std::size_t>(n_chunks), identity);
+#pragma omp parallel for schedule(static)
+    for (Index c = 0; c < n_chunks; ++c) {
+        const Index end = std::min(n, (c + 1) * chunk);
         T sum = identity;
-        for (Index i = begin; i < end; ++i)
+        for (Index i = c * chunk; i < end; ++i)
             sum = sum + f(i);
-        partial[static_cast<std::size_t>(thread)] = sum;
+        partial[static_cast<std::size_t>(c)] = sum;
     }
     T sum = identity;
     for (const T& value : partial)
