@@ -158,8 +158,10 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
     // The coupling reads the populations of this step: everything queued so far.
     m_fluid_ready.record();
     stream_collide(1, nl, Slices::unforced);
+    if (!m_coupling_stream)
+        m_coupling_stream = std::make_unique<Stream>(true);
     {
-        const StreamScope in(m_coupling_stream);
+        const StreamScope in(*m_coupling_stream);
         m_fluid_ready.wait();
         coupling();
         m_coupled.record();

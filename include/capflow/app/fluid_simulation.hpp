@@ -16,6 +16,7 @@
 #include "capflow/parallel/halo_exchange.hpp"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -137,7 +138,7 @@ private:
     lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
     lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it
     int m_forced_first = 0, m_forced_count = 0;
-    Stream m_coupling_stream{true};
+    std::unique_ptr<Stream> m_coupling_stream; ///< made at the first coupled step
     StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
     bool m_mass_correction = false;
