@@ -24,8 +24,6 @@ Stream::Stream(bool high_priority)
     if (slot == detail::max_stream_slots)
         throw Error("more than " + std::to_string(detail::max_stream_slots - 1) +
                     " device streams at once");
-    slot_taken[static_cast<std::size_t>(slot)] = true;
-    m_slot = slot;
 #if defined(CAPFLOW_USE_CUDA)
     // Lower numbers are higher priorities; the range is the device's.
     int lowest = 0, highest = 0;
@@ -36,6 +34,9 @@ Stream::Stream(bool high_priority)
 #else
     (void)high_priority;
 #endif
+    // Taken only once the stream exists: a failed creation holds no slot.
+    slot_taken[static_cast<std::size_t>(slot)] = true;
+    m_slot = slot;
 }
 
 Stream::~Stream()

@@ -43,8 +43,10 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
         throw Error("Lattice: slice boundary data does not match the lattice shape");
     // The kernels locate cells with 32-bit arithmetic (kernels/stream.hpp).
     if (shape.n_cells() >= (Index{1} << 32))
-        throw Error("Lattice: " + std::to_string(shape.n_cells()) +
-                    " cells on one rank; at most 2^32 - 1 (split the channel over more ranks)");
+        throw Error("the lattice has " + std::to_string(shape.n_cells()) +
+                    " cells on one rank, at most 2^32 - 1 are allowed: lower "
+                    "channel.cells_per_a0, channel.radius_over_a0 or channel.length_over_a0, "
+                    "or run on more ranks");
     const auto n = static_cast<std::size_t>(shape.n_cells());
     m_f[0] = DeviceBuffer<Real>(n_velocities * n);
     m_f[1] = DeviceBuffer<Real>(n_velocities * n);

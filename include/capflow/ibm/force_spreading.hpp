@@ -10,10 +10,10 @@
 /// the field is the same bitwise for any order, thread count or device. The fixed-point
 /// unit is a power of two chosen each step from B = sum over nodes of |F|_1, which
 /// bounds every cell's sum: unit = 2^(e - 61) with 2^e <= B, so no sum overflows and
-/// each contribution is exact to B 2^-62 (4e-19 B) - finer than fp64 for every cell
-/// that holds more than a thousandth of the total force. The technique is that of the
-/// fixed-point force accumulation of GPU molecular dynamics (Le Grand, Goetz & Walker,
-/// Comput. Phys. Commun. 184, 2013).
+/// each contribution is rounded by at most half a unit, B 2^-62 = 2.2e-19 B: one fp64
+/// rounding of a cell whose sum is 1/500 of B, and far below fp32's. The technique is
+/// that of the fixed-point force accumulation of GPU molecular dynamics (Le Grand,
+/// Goetz & Walker, Comput. Phys. Commun. 184, 2013).
 
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/vec3.hpp"
