@@ -252,6 +252,12 @@ long CapsuleStage<Real>::nodes_outside() const
 }
 
 template <class Real>
+long CapsuleStage<Real>::spread_contributions_lost() const
+{
+    return m_comm.sum(static_cast<long>(m_spreading.lost_contributions()));
+}
+
+template <class Real>
 double CapsuleStage<Real>::largest_value() const
 {
     const Vec3* x = m_x.data();

@@ -342,6 +342,14 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
                            s.step, s.t_star);
                 return false;
             }
+            if (const long lost = capsule->spread_contributions_lost(); lost > 0) {
+                fmt::print(log,
+                           "error: numerical blow-up by step {} (t* = {:.6g}): membrane nodes "
+                           "moved more than a lattice cell in one step ({} force contributions "
+                           "fell outside the slices being spread into); the run stops\n",
+                           s.step, s.t_star, lost);
+                return false;
+            }
             if (const long outside = capsule->nodes_outside(); outside > 0) {
                 fmt::print(log,
                            "error: at step {} (t* = {:.6g}) {} membrane nodes lie outside the "
@@ -397,7 +405,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         if (!std::isfinite(f.max_velocity) || f.max_velocity > 0.5)
             return false;
         return !capsule ||
-               (std::isfinite(capsule->largest_value()) && capsule->nodes_outside() == 0);
+               (std::isfinite(capsule->largest_value()) && capsule->nodes_outside() == 0 &&
+                capsule->spread_contributions_lost() == 0);
     };
     const auto dump_blow_up = [&] {
 #if defined(CAPFLOW_USE_HDF5)
@@ -457,7 +466,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
             // steps, before its force, spread into solid cells, can corrupt the flow.
             if (sim.step() % capsule_check_interval == 0) {
                 if (capsule)
-                    capsule_left = capsule->nodes_outside() > 0;
+                    capsule_left =
+                        capsule->nodes_outside() > 0 || capsule->spread_contributions_lost() > 0;
                 stopped = sim.communicator().max(static_cast<double>(stop_requested)) > 0.0;
             }
             if (checkpoint_interval > 0 && sim.step() % checkpoint_interval == 0 &&

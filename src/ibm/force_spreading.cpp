@@ -29,7 +29,7 @@ CAPFLOW_HD inline unsigned long long to_fixed(double value, double scale)
 
 template <class Real>
 ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid)
-    : m_kind(kind), m_grid(grid), m_bound(1)
+    : m_kind(kind), m_grid(grid), m_bound(1), m_lost(std::vector<unsigned long long>{0})
 {
 }
 
@@ -65,6 +65,7 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
         },
         bound);
     unsigned long long* sums = m_sums.data();
+    unsigned long long* lost = m_lost.data();
     const DeltaKind kind = m_kind;
     for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
         const double scale = fixed_point_scale(*bound);
@@ -72,8 +73,14 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
         for_stencil(kind, g, x[node], [&](Index cell, double w) {
             // The cell's place in the slices spread into.
             const int global = static_cast<int>(cell / n_slice) - g.ghost + g.z_begin;
-            const Index box =
-                static_cast<Index>(wrap(global - z_first, g.nz)) * n_slice + cell % n_slice;
+            const int slot = wrap(global - z_first, g.nz);
+            if (slot >= n_z) {
+                // A node that moved beyond the slices (more than the padding in a step):
+                // counted, not written outside the sums.
+                atomic_add(lost, 1ULL);
+                return;
+            }
+            const Index box = static_cast<Index>(slot) * n_slice + cell % n_slice;
             atomic_add(sums + box, to_fixed(w * f.x, scale));
             atomic_add(sums + n_box + box, to_fixed(w * f.y, scale));
             atomic_add(sums + 2 * n_box + box, to_fixed(w * f.z, scale));
@@ -97,6 +104,12 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
             sum = 0;
         }
     });
+}
+
+template <class Real>
+unsigned long long ForceSpreading<Real>::lost_contributions() const
+{
+    return m_lost.to_host()[0];
 }
 
 template class ForceSpreading<float>;

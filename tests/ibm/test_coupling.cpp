@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -186,6 +187,31 @@ TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSprea
     ForceSpreading<float>(DeltaKind::peskin4, grid)
         .spread(x.data(), f.data(), 20, 2, 12, fresh.data());
     EXPECT_EQ(field.to_host(), fresh.to_host());
+}
+
+TEST(CouplingSlices, StencilCellsBeyondTheSlicesAddNothingAndAreCounted)
+{
+    // A node at z = 12.3 spread into slices 2 .. 7: its 4 x 4 x 4 Peskin stencil (slices
+    // 11 .. 14) lies wholly outside. Written anyway, its x force would land in the sums
+    // of another component or past them; it must leave the field zero and count 64 cells.
+    // A node whose coordinates are not finite or absurdly large (a blow-up) has no
+    // stencil at all: nothing written, nothing counted, no undefined conversion.
+    const std::vector<Vec3> positions{{9.2, 8.7, 12.3},
+                                      {std::nan(""), 8.0, 5.0},
+                                      {1e300, 8.0, 5.0},
+                                      {9.0, 8.0, -std::numeric_limits<double>::infinity()}};
+    const std::vector<Vec3> forces(positions.size(), Vec3{1.0, -2.0, 0.5});
+    DeviceBuffer<Vec3> x(positions), f(forces);
+    DeviceBuffer<double> field(std::vector<double>(3 * n_cells, 0.0));
+    ForceSpreading<double> spreading(DeltaKind::peskin4, grid);
+    spreading.spread(x.data(), f.data(), 1, 2, 6, field.data());
+    EXPECT_EQ(spreading.lost_contributions(), 64u);
+    for (const double value : field.to_host())
+        ASSERT_EQ(value, 0.0);
+    spreading.spread(x.data() + 1, f.data() + 1, 3, 2, 6, field.data());
+    EXPECT_EQ(spreading.lost_contributions(), 64u);
+    for (const double value : field.to_host())
+        ASSERT_EQ(value, 0.0);
 }
 
 TEST(CouplingSlices, ClearWrapsThroughThePeriodicEnd)

@@ -56,6 +56,10 @@ public:
     long nodes_outside() const;
     /// Largest |x| of any node coordinate or force (NaN if any is NaN): blow-up watch.
     double largest_value() const;
+    /// Stencil cells of the spreading that fell outside the slices this step could reach,
+    /// summed over all spreads and ranks: nodes that moved more than a cell in a step
+    /// (a blow-up). Must stay 0.
+    long spread_contributions_lost() const;
 
     /// Rank whose slab holds the capsule's mean z (every rank computes the same): it
     /// owns the membrane computation.

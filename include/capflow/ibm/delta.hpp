@@ -42,7 +42,9 @@ CAPFLOW_HD inline double delta_weight(DeltaKind kind, double r)
 }
 
 /// The cells whose weight can be non-zero for a point at coordinate x (cell centres at
-/// integer coordinates): first index and count (at most 4).
+/// integer coordinates): first index and count (at most 4). A coordinate that is not
+/// finite or beyond any lattice (a blown-up node, caught by the run's watch) gets no
+/// cells: its conversion to int would be undefined.
 struct DeltaStencil {
     int first;
     int count;
@@ -50,6 +52,8 @@ struct DeltaStencil {
 
 CAPFLOW_HD inline DeltaStencil delta_stencil(DeltaKind kind, double x)
 {
+    if (!(std::fabs(x) < 1e9))
+        return {0, 0};
     const double w = delta_half_width(kind);
     const int first = static_cast<int>(std::floor(x - w)) + 1;
     const int last = static_cast<int>(std::ceil(x + w)) - 1;
