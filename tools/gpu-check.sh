@@ -81,7 +81,7 @@ step "benchmarks"
 bench=(build/gpu/src/capflow bench "${timing[@]}" --peak-bandwidth "$peak"
        --json "$out/bench.jsonl")
 rm -f "$out/bench.jsonl"
-"${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --precision both | tee -a "$out/bench.txt"
+"${bench[@]}" --diameter 80 --length 320 --collision trt --wall bouzidi --kernel both --cells both --precision both | tee -a "$out/bench.txt"
 
 step "CPU and GPU runs of the Womersley scene (fp64)"
 build/gpu/src/capflow run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" \
@@ -174,7 +174,7 @@ step "more benchmarks: BGK, MRT, a 51 M-fluid-cell lattice"
 "${bench[@]}" --diameter 80 --length 320 --collision mrt --wall bouzidi --kernel specialised --precision both | tee -a "$out/bench.txt"
 if [[ ${#large_timing[@]} -gt 0 ]]; then
   build/gpu/src/capflow bench "${large_timing[@]}" --peak-bandwidth "$peak" --json "$out/bench.jsonl" \
-    --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --precision both \
+    --diameter 320 --length 640 --collision trt --wall bouzidi --kernel specialised --cells both --precision both \
     | tee -a "$out/bench.txt"
 fi
 

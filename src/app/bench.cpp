@@ -47,6 +47,7 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
 
 struct BenchResult {
     std::string kernel;
+    std::string launch; ///< box | fluid
     std::string precision;
     double median_s = 0.0; ///< per step
     double mlups = 0.0;    ///< fluid cells
@@ -57,9 +58,11 @@ struct BenchResult {
 };
 
 template <class Real>
-BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic)
+BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic,
+                        lbm::CellLaunch cells)
 {
     FluidSimulation<Real> sim(scene, generic);
+    sim.set_cell_launch(cells);
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
     Stopwatch watch;
@@ -73,6 +76,7 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     std::sort(per_step.begin(), per_step.end());
     BenchResult result;
     result.kernel = generic ? "generic" : "specialised";
+    result.launch = cells == lbm::CellLaunch::fluid_cells ? "fluid" : "box";
     result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
     result.median_s = per_step[per_step.size() / 2];
     result.fluid_cells = sim.n_fluid_cells();
@@ -215,9 +219,15 @@ int bench(const BenchOptions& o, std::ostream& out)
         kernels.push_back(false);
     if (o.kernel == "both" || o.kernel == "generic")
         kernels.push_back(true);
-    if (precisions.empty() || kernels.empty())
-        throw InputError("--precision/--kernel", "use fp32 | fp64 | both and "
-                                                 "specialised | generic | both");
+    std::vector<lbm::CellLaunch> launches;
+    if (o.cells == "both" || o.cells == "box")
+        launches.push_back(lbm::CellLaunch::box);
+    if (o.cells == "both" || o.cells == "fluid")
+        launches.push_back(lbm::CellLaunch::fluid_cells);
+    if (precisions.empty() || kernels.empty() || launches.empty())
+        throw InputError("--precision/--kernel/--cells", "use fp32 | fp64 | both, "
+                                                         "specialised | generic | both and "
+                                                         "box | fluid | both");
 
     std::ofstream json;
     if (!o.json.empty())
@@ -225,38 +235,43 @@ int bench(const BenchOptions& o, std::ostream& out)
     fmt::print(out, "device: {} ({})\n", device.name, device.backend);
     fmt::print(out, "lattice: {} D = {} cells, L = {} cells; {} collision, {} walls\n", o.shape,
                o.diameter, o.length, o.collision, o.wall);
-    fmt::print(out, "{:<12} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel", "prec",
-               "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
+    fmt::print(out, "{:<12} {:<6} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel", "cells",
+               "prec", "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
     for (const std::string& precision : precisions)
-        for (const bool generic : kernels) {
-            const io::Scene scene = bench_scene(o, precision);
-            const BenchResult r = precision == "fp32" ? time_kernel<float>(o, scene, generic)
-                                                      : time_kernel<double>(o, scene, generic);
-            const double ratio = r.bandwidth / o.peak_bandwidth;
-            fmt::print(out, "{:<12} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} {:>7.1f}%\n",
-                       r.kernel, r.precision, 1e3 * r.median_s, r.mlups, r.bytes_per_update,
-                       1e-9 * r.bandwidth, 100.0 * ratio);
-            if (json)
-                json << fmt::format(
-                    "{{\"device\": \"{}\", \"shape\": \"{}\", \"diameter\": {}, \"length\": {}, "
-                    "\"collision\": \"{}\", \"wall\": \"{}\", \"kernel\": \"{}\", "
-                    "\"precision\": \"{}\", \"cells\": {}, \"fluid_cells\": {}, "
-                    "\"median_step_s\": {:.6e}, \"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
-                    "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
-                    device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
-                    r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups, r.bytes_per_update,
-                    1e-9 * r.bandwidth, ratio);
-            if (check)
-                check->compare({{"device", device.name},
-                                {"shape", o.shape},
-                                {"diameter", std::to_string(o.diameter)},
-                                {"length", std::to_string(o.length)},
-                                {"collision", o.collision},
-                                {"wall", o.wall},
-                                {"kernel", r.kernel},
-                                {"precision", r.precision}},
-                               "mlups", r.mlups, true, out);
-        }
+        for (const bool generic : kernels)
+            for (const lbm::CellLaunch cells : launches) {
+                const io::Scene scene = bench_scene(o, precision);
+                const BenchResult r = precision == "fp32"
+                                          ? time_kernel<float>(o, scene, generic, cells)
+                                          : time_kernel<double>(o, scene, generic, cells);
+                const double ratio = r.bandwidth / o.peak_bandwidth;
+                fmt::print(out,
+                           "{:<12} {:<6} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} {:>7.1f}%\n",
+                           r.kernel, r.launch, r.precision, 1e3 * r.median_s, r.mlups,
+                           r.bytes_per_update, 1e-9 * r.bandwidth, 100.0 * ratio);
+                if (json)
+                    json << fmt::format(
+                        "{{\"device\": \"{}\", \"shape\": \"{}\", \"diameter\": {}, "
+                        "\"length\": {}, \"collision\": \"{}\", \"wall\": \"{}\", "
+                        "\"kernel\": \"{}\", \"launch\": \"{}\", \"precision\": \"{}\", "
+                        "\"cells\": {}, \"fluid_cells\": {}, \"median_step_s\": {:.6e}, "
+                        "\"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
+                        "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
+                        device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
+                        r.launch, r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups,
+                        r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
+                if (check)
+                    check->compare({{"device", device.name},
+                                    {"shape", o.shape},
+                                    {"diameter", std::to_string(o.diameter)},
+                                    {"length", std::to_string(o.length)},
+                                    {"collision", o.collision},
+                                    {"wall", o.wall},
+                                    {"kernel", r.kernel},
+                                    {"launch", r.launch},
+                                    {"precision", r.precision}},
+                                   "mlups", r.mlups, true, out);
+            }
     return check && check->n_regressions() > 0 ? exit_regression : exit_done;
 }
 

@@ -88,6 +88,8 @@ int main(int argc, char** argv)
     bench->add_option("--collision", bench_options.collision, "bgk | trt | mrt");
     bench->add_option("--wall", bench_options.wall, "bounce-back | bouzidi");
     bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");
+    bench->add_option("--cells", bench_options.cells,
+                      "threads launched: one per cell of the box, one per fluid cell, or both");
     bench->add_option("--steps", bench_options.steps, "steps per timed repeat");
     bench->add_option("--repeats", bench_options.repeats, "timed repeats (median reported)");
     bench->add_option("--warmup", bench_options.warmup, "untimed steps first");

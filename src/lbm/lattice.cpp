@@ -24,6 +24,20 @@ std::vector<Real> wall_terms(const SliceBoundary& b)
     return terms;
 }
 
+/// The fluid nodes (kind != 0) of the cross-section, packed x | y << 16.
+std::vector<std::uint32_t> packed_fluid_nodes(const LatticeShape& shape, const SliceBoundary& b)
+{
+    if (shape.nx > 0xffff || shape.ny > 0xffff)
+        throw Error("the lattice cross-section is " + std::to_string(shape.nx) + " x " +
+                    std::to_string(shape.ny) + " cells, at most 65535 a side are allowed");
+    std::vector<std::uint32_t> nodes;
+    for (Index y = 0; y < shape.ny; ++y)
+        for (Index x = 0; x < shape.nx; ++x)
+            if (b.kind[static_cast<std::size_t>(x + shape.nx * y)] != 0)
+                nodes.push_back(static_cast<std::uint32_t>(x | (y << 16)));
+    return nodes;
+}
+
 template <class Real>
 std::vector<Real> to_real(const std::vector<double>& values)
 {
@@ -47,6 +61,7 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                     " cells on one rank, at most 2^32 - 1 are allowed: lower "
                     "channel.cells_per_a0, channel.radius_over_a0 or channel.length_over_a0, "
                     "or run on more ranks");
+    m_fluid_nodes = DeviceBuffer<std::uint32_t>(packed_fluid_nodes(shape, boundary));
     const auto n = static_cast<std::size_t>(shape.n_cells());
     m_f[0] = DeviceBuffer<Real>(n_velocities * n);
     m_f[1] = DeviceBuffer<Real>(n_velocities * n);

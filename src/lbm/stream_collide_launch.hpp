@@ -22,9 +22,25 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         in.body_force[1],
         in.body_force[2],
         field == ForceField::per_cell ? lattice.force_field() : nullptr};
-    const Index first_cell = first_slice * lattice.shape().n_slice();
-    for_each(n_slices * lattice.shape().n_slice(),
-             [=] CAPFLOW_HD(Index i) { cell(first_cell + i); });
+    const Index n_slice = lattice.shape().n_slice();
+    if (lattice.cell_launch() == CellLaunch::fluid_cells) {
+        // One thread per fluid cell: slice s of the range, the j-th fluid node of the
+        // cross-section (the same in every slice), its x and y read from the packed list.
+        const std::uint32_t* nodes = lattice.fluid_slice_nodes();
+        const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
+        const Index nx = lattice.shape().nx;
+        for_each(n_slices * n_fluid, [=] CAPFLOW_HD(Index i) {
+            const auto j = static_cast<std::uint32_t>(i);
+            const std::uint32_t s = j / n_fluid;
+            const std::uint32_t packed = nodes[j - s * n_fluid];
+            const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
+            const Index slice_node = x + nx * y;
+            cell.update(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+        });
+        return;
+    }
+    const Index first_cell = first_slice * n_slice;
+    for_each(n_slices * n_slice, [=] CAPFLOW_HD(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision>

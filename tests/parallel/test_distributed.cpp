@@ -160,5 +160,51 @@ t_star_end = 1.0
     EXPECT_GT(lost, 0u) << "the force was read outside the forced slices";
 }
 
+TEST(Distributed, OneThreadPerFluidCellGivesTheBoxLaunchBitwise)
+{
+    // The two launches run the same cell update on the same cells: the fluid-cell list
+    // must cover every fluid cell of each slab (uneven slabs on 2 and 3 ranks), place
+    // each at its own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts),
+    // and, with a capsule, read the force field in the forced slices only. 120 steps
+    // move the capsule's reach by a slice at least, so the forced range changes.
+    const io::Scene scene = io::parse_scene(R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 3.5
+cells_per_a0 = 4
+wall = "bouzidi"
+[flow]
+Re = 10.0
+pulsation_frequency = 0.5
+pulsation_amplitude = 1.0
+[capsule]
+Ca = 0.2
+initial_radial_position = 0.3
+initial_axial_position = 0.9
+mesh_level = 2
+[run]
+t_star_end = 1.0
+)",
+                                            "launch.toml");
+    Simulation<double> box(scene), fluid_cells(scene);
+    fluid_cells.fluid().set_cell_launch(lbm::CellLaunch::fluid_cells);
+    for (int s = 0; s < 120; ++s) {
+        box.advance();
+        fluid_cells.advance();
+    }
+    const std::vector<double> f = box.fluid().slab_populations();
+    const std::vector<double> g = fluid_cells.fluid().slab_populations();
+    ASSERT_EQ(f.size(), g.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        differing += f[i] != g[i];
+    EXPECT_EQ(differing, 0u) << "populations differing between the launches";
+    const std::vector<Vec3> x = box.capsule()->positions(), y = fluid_cells.capsule()->positions();
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
+    EXPECT_EQ(moved, 0u) << "membrane nodes differing between the launches";
+}
+
 } // namespace
 } // namespace capflow::app

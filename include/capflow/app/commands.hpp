@@ -36,6 +36,7 @@ struct BenchOptions {
     std::string collision = "trt";
     std::string wall = "bouzidi";
     std::string kernel = "specialised"; ///< specialised | generic | both
+    std::string cells = "box";          ///< threads launched: box | fluid | both
     int steps = 100;                    ///< steps per timed repeat
     int repeats = 7;
     int warmup = 20;

@@ -107,6 +107,9 @@ public:
     /// rank holds, into a backend array of 3 local cells (ghosts included) in the local
     /// layout (the immersed boundary's interpolation source).
     void velocity_in_slices(int z_first, int n_z, Real* velocity) const;
+    /// Which threads the fused step launches (bench compares them; the results are the
+    /// same bitwise).
+    void set_cell_launch(lbm::CellLaunch launch) { m_lattice.set_cell_launch(launch); }
     /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
     Real* force_field() { return m_lattice.force_field(); }
     /// The global slices z_first .. z_first + n_z - 1 (mod nz) outside which the force

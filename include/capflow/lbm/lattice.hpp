@@ -19,6 +19,11 @@ struct SliceBoundary {
     std::vector<double> wall_velocity_z;
 };
 
+/// Which threads the fused step launches: one per cell of the box, the solid ones
+/// returning after reading their kind, or one per fluid cell, from the list of the
+/// cross-section's fluid nodes (the tube's box is 21 % solid).
+enum class CellLaunch { box, fluid_cells };
+
 template <class Real>
 class Lattice {
 public:
@@ -35,6 +40,11 @@ public:
     void swap() { m_current = 1 - m_current; }
 
     bool has_force_field() const { return !m_force.empty(); }
+    CellLaunch cell_launch() const { return m_cell_launch; }
+    void set_cell_launch(CellLaunch launch) { m_cell_launch = launch; }
+    /// The fluid nodes of the cross-section in ascending order, packed x | y << 16.
+    const std::uint32_t* fluid_slice_nodes() const { return m_fluid_nodes.data(); }
+    Index n_fluid_slice_nodes() const { return static_cast<Index>(m_fluid_nodes.size()); }
     /// Force density field, three SoA components (x, y, z) of n_cells each.
     Real* force_field() { return m_force.data(); }
     const Real* force_field() const { return m_force.data(); }
@@ -54,6 +64,8 @@ private:
     DeviceBuffer<Real> m_link_fraction;
     DeviceBuffer<Real> m_link_wall_term;
     DeviceBuffer<Real> m_force;
+    DeviceBuffer<std::uint32_t> m_fluid_nodes;
+    CellLaunch m_cell_launch = CellLaunch::box;
 };
 
 extern template class Lattice<float>;

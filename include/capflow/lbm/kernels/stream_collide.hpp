@@ -23,11 +23,18 @@ struct StreamCollideCell {
     Real fx, fy, fz;
     const Real* force; ///< SoA force field (x, y, z), or null when field == none
 
+    /// A cell of the box: solid cells return at once.
     CAPFLOW_HD void operator()(Index cell) const
     {
         const CellPlace place = locate(lattice.shape, cell);
         if (lattice.kind[place.slice_node] == 0)
             return;
+        update(cell, place);
+    }
+
+    /// A fluid cell at a known place.
+    CAPFLOW_HD void update(Index cell, const CellPlace& place) const
+    {
         Real g[n_velocities];
         pull<WallRule>(f_in, lattice, cell, place, g);
         Real gx = fx, gy = fy, gz = fz;
