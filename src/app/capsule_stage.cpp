@@ -11,12 +11,14 @@ namespace capflow::app {
 
 namespace {
 
-/// Range of z: a monoid under + (min of lows, max of highs) for reduce.
-struct ZRange {
-    double low, high;
-    CAPFLOW_HD ZRange operator+(const ZRange& o) const
+/// What the end of a step reduces over the nodes, in one pass: the spreading's bound
+/// B = sum |F|_1 and the range of z (the next step's reach). A monoid under + for reduce.
+struct NodeSummary {
+    double force_bound, z_low, z_high;
+    CAPFLOW_HD NodeSummary operator+(const NodeSummary& o) const
     {
-        return {low < o.low ? low : o.low, high > o.high ? high : o.high};
+        return {force_bound + o.force_bound, z_low < o.z_low ? z_low : o.z_low,
+                z_high > o.z_high ? z_high : o.z_high};
     }
 };
 
@@ -37,17 +39,17 @@ membrane::MembraneParameters parameters_of(const io::CapsuleScene& c, const io::
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-/// The slices [first, first + count) that hold every z of r, padded by `pad` cells.
-void padded_slices(const ZRange& r, double pad, int& first, int& count)
+/// The slices [first, first + count) that hold every node z of s, padded by `pad` cells.
+void padded_slices(const NodeSummary& s, double pad, int& first, int& count)
 {
-    first = static_cast<int>(std::floor(r.low - pad));
-    count = static_cast<int>(std::ceil(r.high + pad)) - first + 1;
+    first = static_cast<int>(std::floor(s.z_low - pad));
+    count = static_cast<int>(std::ceil(s.z_high + pad)) - first + 1;
 }
 
 } // namespace
 
-struct PendingZRange {
-    PendingSum<ZRange> sum;
+struct PendingNodeSummary {
+    PendingSum<NodeSummary> sum;
 };
 
 template <class Real>
@@ -55,12 +57,18 @@ CapsuleStage<Real>::~CapsuleStage() = default;
 
 namespace {
 
-/// Queues the reduction of the nodes' z range that the next advance() reads.
-void start_z_range(PendingZRange& range, const Vec3* x, Index n)
+/// Queues the reduction of the nodes' summary: the spreading queued next reads its
+/// bound on the device, the next prepare() its z range on the host.
+void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
 {
-    range.sum.start(n, ZRange{infinity, -infinity}, [=] CAPFLOW_HD(Index i) {
-        return ZRange{x[i].z, x[i].z};
+    summary.sum.start(n, NodeSummary{0.0, infinity, -infinity}, [=] CAPFLOW_HD(Index i) {
+        return NodeSummary{ibm::force_bound_term(f[i]), x[i].z, x[i].z};
     });
+}
+
+const double* force_bound(const PendingNodeSummary& summary)
+{
+    return &summary.sum.device_value()->force_bound;
 }
 
 } // namespace
@@ -92,10 +100,10 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
     for (Vec3& v : x)
         v += centre;
     m_x = DeviceBuffer<Vec3>(x);
+    m_force = DeviceBuffer<Vec3>(std::vector<Vec3>(static_cast<std::size_t>(n)));
     // The range the first step's prepare() reads.
-    m_z_range = std::make_unique<PendingZRange>();
-    start_z_range(*m_z_range, m_x.data(), n);
-    m_force = DeviceBuffer<Vec3>(n);
+    m_summary = std::make_unique<PendingNodeSummary>();
+    start_summary(*m_summary, m_x.data(), m_force.data(), n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
     m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_grid.n_cells()));
@@ -167,7 +175,7 @@ void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
     // interpolation, the clearing and the spreading. It was reduced at the end of the
     // last step (or at setup): the host waits here only for that, while the fluid step
     // queued behind it runs.
-    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta) + 1.0, m_reach_first,
+    padded_slices(m_summary->sum.value(), ibm::delta_half_width(m_delta) + 1.0, m_reach_first,
                   m_reach_count);
     fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
@@ -179,9 +187,21 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     fluid.velocity_in_slices(m_reach_first, m_reach_count, m_velocity.data());
 
     Vec3* x = m_x.data();
-    if (m_rk4) {
-        Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
-        // Stage j interpolates at x + c_j k_(j-1), computed in the interpolation itself.
+    Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
+    if (m_slabs.n_ranks == 1) {
+        // The interpolation is complete on this rank: the last stage advances the nodes
+        // in its own pass (one kernel fewer in the chain).
+        if (m_rk4) {
+            // Stage j interpolates at x + c_j k_(j-1), computed in the interpolation itself.
+            interpolate(x, k1);
+            interpolate(x, k2, k1, 0.5);
+            interpolate(x, k3, k2, 0.5);
+            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k4, n, k1, k2, k3);
+        } else {
+            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n);
+        }
+    } else if (m_rk4) {
+        // Each stage's velocity is summed over the ranks before the next uses it.
         interpolate(x, k1);
         interpolate(x, k2, k1, 0.5);
         interpolate(x, k3, k2, 0.5);
@@ -190,9 +210,8 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
             x[i] += (1.0 / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         });
     } else {
-        Vec3* u = m_k[0].data();
-        interpolate(x, u);
-        for_each(n, [=] CAPFLOW_HD(Index i) { x[i] += u[i]; });
+        interpolate(x, k1);
+        for_each(n, [=] CAPFLOW_HD(Index i) { x[i] += k1[i]; });
     }
     // The owner (the rank holding the capsule's centre) projects the volume and computes
     // the membrane forces; the others receive its nodes and forces.
@@ -205,8 +224,9 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     if (m_slabs.n_ranks > 1)
         broadcast_from(owner_rank);
 
-    m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, fluid.force_field());
-    start_z_range(*m_z_range, m_x.data(), m_membrane.n_nodes());
+    start_summary(*m_summary, x, m_force.data(), n);
+    m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, fluid.force_field(),
+                       force_bound(*m_summary));
 }
 
 template <class Real>
@@ -222,10 +242,11 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     Real* field = fluid.force_field();
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
     // The range of the restored nodes, for this spreading and the next advance().
-    start_z_range(*m_z_range, m_x.data(), n);
-    padded_slices(m_z_range->sum.value(), ibm::delta_half_width(m_delta), m_reach_first,
+    start_summary(*m_summary, m_x.data(), m_force.data(), n);
+    padded_slices(m_summary->sum.value(), ibm::delta_half_width(m_delta), m_reach_first,
                   m_reach_count);
-    m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, field);
+    m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, field,
+                       force_bound(*m_summary));
     fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
 

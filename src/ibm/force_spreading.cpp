@@ -35,7 +35,7 @@ ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid)
 
 template <class Real>
 void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first,
-                                  int n_z, Real* force_field)
+                                  int n_z, Real* force_field, const double* bound)
 {
     const LatticeGrid g = m_grid;
     if (n_z > g.nz) {
@@ -57,13 +57,12 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
     m_last_first = z_first;
     m_last_count = n_z;
 
-    double* bound = m_bound.data();
-    reduce_into(
-        n_nodes, 0.0,
-        [=] CAPFLOW_HD(Index i) {
-            return std::fabs(force[i].x) + std::fabs(force[i].y) + std::fabs(force[i].z);
-        },
-        bound);
+    if (!bound) {
+        reduce_into(
+            n_nodes, 0.0, [=] CAPFLOW_HD(Index i) { return force_bound_term(force[i]); },
+            m_bound.data());
+        bound = m_bound.data();
+    }
     unsigned long long* sums = m_sums.data();
     unsigned long long* lost = m_lost.data();
     const DeltaKind kind = m_kind;

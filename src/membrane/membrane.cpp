@@ -69,28 +69,27 @@ void Membrane::project_volume(Vec3* x)
     const int* t_offset = m_triangle_offset.data();
     const int* t_entries = m_triangle_entries.data();
     Vec3* gradient = m_volume_gradient.data();
-    // Coordinates relative to node 0: V and its gradient do not depend on the origin
-    // (a node's one-ring is a closed loop), and near the origin the triple products lose
-    // no digits to the capsule's distance from the lattice's corner (z ~ 300 cells).
-    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
-        const Vec3 origin = x[0];
-        Vec3 g;
-        for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
-            const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
-            g += cross(x[tri[3 * t + (slot + 1) % 3]] - origin,
-                       x[tri[3 * t + (slot + 2) % 3]] - origin);
-        }
-        gradient[i] = (1.0 / 6.0) * g;
-    });
-    // |dV/dx|^2 and 6 V in one pass over the nodes, left on the device (no host round
-    // trip). Each triangle's triple product x_a . (x_b x x_c) appears once per corner in
-    // sum_i x_i . (6 g_i), so 6 V = 2 sum_i x_i . g_i.
+    // The gradient g_i = dV/dx_i, kept for the correction below, and the sums |dV/dx|^2
+    // and 6 V in the same pass over the nodes (the reduction calls its term once per
+    // node), left on the device (no host round trip). Each triangle's triple product
+    // x_a . (x_b x x_c) appears once per corner in sum_i x_i . (6 g_i), so 6 V = 2 sum_i
+    // x_i . g_i. Coordinates relative to node 0: V and its gradient do not depend on the
+    // origin (a node's one-ring is a closed loop), and near the origin the triple
+    // products lose no digits to the capsule's distance from the lattice's corner.
     ProjectionSums* sums = m_projection_sums.data();
     reduce_into(
         n_nodes(), ProjectionSums{0.0, 0.0},
         [=] CAPFLOW_HD(Index i) {
-            return ProjectionSums{dot(gradient[i], gradient[i]),
-                                  2.0 * dot(x[i] - x[0], gradient[i])};
+            const Vec3 origin = x[0];
+            Vec3 g;
+            for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
+                const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
+                g += cross(x[tri[3 * t + (slot + 1) % 3]] - origin,
+                           x[tri[3 * t + (slot + 2) % 3]] - origin);
+            }
+            g = (1.0 / 6.0) * g;
+            gradient[i] = g;
+            return ProjectionSums{dot(g, g), 2.0 * dot(x[i] - origin, g)};
         },
         sums);
     const double v0 = m_reference_volume;
@@ -106,21 +105,25 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     const int* tri = m_triangles.data();
     const ReferenceElement* ref = m_elements.data();
     Vec3* tri_force = m_triangle_force.data();
-    for_each(n_triangles(), [=] CAPFLOW_HD(Index t) {
-        const int i0 = tri[3 * t], i1 = tri[3 * t + 1], i2 = tri[3 * t + 2];
-        element_forces(law, ref[t], x[i0], x[i1], x[i2], tri_force + 3 * t);
-    });
-
     const bool bending = m_parameters.bending_modulus > 0.0;
     const double kb = m_parameters.bending_modulus;
     const Hinge* hinges = m_hinges.data();
     const double* theta0 = m_theta0.data();
     Vec3* hinge_force = m_hinge_force.data();
-    if (bending)
-        for_each(static_cast<Index>(m_hinges.size()), [=] CAPFLOW_HD(Index h) {
+    // The element forces of the triangles, then those of the hinges, in one launch: the
+    // two are independent, and the gather below needs both.
+    const Index n_tri = n_triangles();
+    const Index n_elements = n_tri + (bending ? static_cast<Index>(m_hinges.size()) : 0);
+    for_each(n_elements, [=] CAPFLOW_HD(Index e) {
+        if (e < n_tri) {
+            const int i0 = tri[3 * e], i1 = tri[3 * e + 1], i2 = tri[3 * e + 2];
+            element_forces(law, ref[e], x[i0], x[i1], x[i2], tri_force + 3 * e);
+        } else {
+            const Index h = e - n_tri;
             const Hinge g = hinges[h];
             hinge_forces(kb, theta0[h], x[g.a], x[g.b], x[g.c], x[g.d], hinge_force + 4 * h);
-        });
+        }
+    });
 
     // Volume constraint: F_i = -k_v (V - V0)/V0 dV/dx_i, dV/dx_i = (1/6) sum x_j x x_k
     // over the triangles (i, j, k) around node i.

@@ -191,6 +191,8 @@ public:
         CAPFLOW_CUDA_CHECK(cudaEventSynchronize(m_done));
         return *m_host;
     }
+    /// The sum as a backend scalar, for kernels queued after start() (no wait).
+    const T* device_value() const { return m_device; }
 
 private:
     static T* reduction_result()
@@ -299,6 +301,7 @@ public:
         m_value = reduce(n, identity, f);
     }
     T value() const { return m_value; }
+    const T* device_value() const { return &m_value; }
 
 private:
     T m_value{};

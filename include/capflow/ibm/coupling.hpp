@@ -25,6 +25,15 @@ void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* v
                           const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k = nullptr,
                           double s = 0.0);
 
+/// The last stage of the node advance in the same pass, for a velocity field that is
+/// the whole interpolation (one rank): u = the velocity at x + k3 and x += (k1 + 2 k2 +
+/// 2 k3 + u)/6 (RK4), or, with k1 null, u = the velocity at x and x += u (Euler). Each
+/// node reads and moves only its own position, so nothing waits for the other nodes.
+template <class Real>
+void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
+                             Vec3* u, Index n_nodes, const Vec3* k1 = nullptr,
+                             const Vec3* k2 = nullptr, const Vec3* k3 = nullptr);
+
 /// Zeroes the three components of the field in the global slices z_first .. z_first +
 /// n_z - 1 (modulo nz) that this rank holds.
 template <class Real>

@@ -20,7 +20,15 @@
 #include "capflow/ibm/delta.hpp"
 #include "capflow/ibm/stencil.hpp"
 
+#include <cmath>
+
 namespace capflow::ibm {
+
+/// A node's term of the bound B = sum over nodes of |F|_1.
+CAPFLOW_HD inline double force_bound_term(const Vec3& f)
+{
+    return std::fabs(f.x) + std::fabs(f.y) + std::fabs(f.z);
+}
 
 template <class Real>
 class ForceSpreading {
@@ -32,8 +40,10 @@ public:
     /// holds, and to zero in the slices the last spread() wrote. The slices must hold
     /// every node's stencil; elsewhere the field is not touched (it stays zero), and a
     /// stencil cell outside them adds nothing and is counted in lost_contributions().
+    /// `bound`, if given, is a backend scalar that holds B for these forces already (a
+    /// caller that reduces the nodes anyway saves the reduction here).
     void spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first, int n_z,
-                Real* force_field);
+                Real* force_field, const double* bound = nullptr);
     /// Stencil cells that fell outside the slices in all spreads so far (waits for the
     /// device): non-zero only when nodes moved further in a step than the slices allow,
     /// i.e. a numerical blow-up.
