@@ -201,6 +201,10 @@ if [[ "$mode" != quick ]]; then
   step "accuracy-cost study"
   timeout 400 $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy" | tail -40
   record "accuracy-cost study" "$out/accuracy/accuracy_cost.md"
+  step "accuracy-cost study, diffusive scaling (tau fixed, Vmax as 1/D)"
+  timeout 300 $py tools/accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/accuracy-diffusive" \
+    --scaling diffusive --collisions trt | tail -10
+  record "accuracy-cost study, diffusive" "$out/accuracy-diffusive/accuracy_cost.md"
   step "capsule accuracy-cost study"
   timeout 400 $py tools/capsule_accuracy_cost.py --capflow build/gpu/src/capflow --out "$out/capsule-accuracy"
 fi
