@@ -93,6 +93,12 @@ if(CAPFLOW_ENABLE_MPI)
 
   capflow_mpi_test(test_parallel SOURCES parallel/test_halo.cpp parallel/test_distributed.cpp
                    LIBS capflow_app RANKS 1 2 3)
+  # The host-staged transport, which the CPU backend does not choose by itself.
+  add_test(NAME test_parallel.ranks2_host_staged
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:test_parallel> ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(test_parallel.ranks2_host_staged PROPERTIES LABELS mpi PROCESSORS 2
+    ENVIRONMENT "CAPFLOW_HALO_TRANSPORT=staged;OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   if(CAPFLOW_ENABLE_HDF5)
     capflow_mpi_test(test_checkpoint SOURCES parallel/test_checkpoint.cpp LIBS capflow_app
                      RANKS 1 2 3)

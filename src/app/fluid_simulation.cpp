@@ -100,8 +100,11 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
         m_target_mass = total_mass();
     if (m_slabs.n_ranks > 1)
         m_stages.push_back("halo: z-slabs over " + std::to_string(m_slabs.n_ranks) +
-                           " ranks, 5 populations per face, host-staged, overlapped with the "
-                           "slab interior");
+                           " ranks, 5 populations per face, " +
+                           (m_halo.host_staged()
+                                ? "host-staged"
+                                : "sent from the face buffers in place (no host staging)") +
+                           ", overlapped with the slab interior");
 }
 
 template <class Real>

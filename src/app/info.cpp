@@ -1,5 +1,6 @@
 #include "capflow/app/commands.hpp"
 #include "capflow/core/device_info.hpp"
+#include "capflow/parallel/communicator.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -18,7 +19,10 @@ int print_info(std::ostream& out)
     fmt::print(out, "capflow {} (commit {})\n", CAPFLOW_VERSION, CAPFLOW_GIT_COMMIT);
     fmt::print(out, "backend   {}\n", gpu_backend ? "cuda" : "openmp");
 #if defined(CAPFLOW_USE_MPI)
-    fmt::print(out, "mpi       on\n");
+    fmt::print(out, "mpi       on (halo faces {})\n",
+               parallel::Communicator::accepts_backend_memory()
+                   ? "sent from backend memory in place"
+                   : "staged through the host: MPI is not CUDA-aware");
 #else
     fmt::print(out, "mpi       off\n");
 #endif

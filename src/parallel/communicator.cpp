@@ -7,6 +7,9 @@
 
 #if defined(CAPFLOW_USE_MPI)
 #include <mpi.h>
+#if defined(CAPFLOW_USE_CUDA) && __has_include(<mpi-ext.h>)
+#include <mpi-ext.h> // Open MPI's MPIX_CUDA_AWARE_SUPPORT and MPIX_Query_cuda_support
+#endif
 #endif
 
 namespace capflow::parallel {
@@ -151,6 +154,18 @@ void Communicator::barrier() const
         MPI_Barrier(MPI_COMM_WORLD);
 }
 
+bool Communicator::accepts_backend_memory()
+{
+#if !defined(CAPFLOW_USE_CUDA)
+    return true;
+#elif defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+    // Built with CUDA support; the library in use at run time must say so too.
+    return MPIX_Query_cuda_support() == 1;
+#else
+    return false;
+#endif
+}
+
 #else
 
 Communicator Communicator::world()
@@ -178,6 +193,14 @@ void Communicator::post_receive(void*, std::size_t, int, int)
 }
 void Communicator::wait() {}
 void Communicator::barrier() const {}
+bool Communicator::accepts_backend_memory()
+{
+#if defined(CAPFLOW_USE_CUDA)
+    return false;
+#else
+    return true;
+#endif
+}
 
 #endif
 

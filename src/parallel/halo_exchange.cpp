@@ -1,7 +1,12 @@
 #include "capflow/parallel/halo_exchange.hpp"
 
+#include "capflow/core/device_memory.hpp"
+#include "capflow/core/error.hpp"
 #include "capflow/core/launch.hpp"
 #include "capflow/lbm/d3q19.hpp"
+
+#include <cstdlib>
+#include <string>
 
 namespace capflow::parallel {
 
@@ -44,6 +49,24 @@ void unpack(const Real* in, Index n, Index n_slice, Index slice, FaceVelocities 
     });
 }
 
+/// Host staging unless MPI takes backend memory; CAPFLOW_HALO_TRANSPORT overrides.
+bool choose_host_staging()
+{
+    const char* forced = std::getenv("CAPFLOW_HALO_TRANSPORT");
+    const std::string choice = forced ? forced : "";
+    if (choice.empty())
+        return !Communicator::accepts_backend_memory();
+    if (choice == "staged")
+        return true;
+    if (choice == "direct") {
+        if (!Communicator::accepts_backend_memory())
+            throw Error("CAPFLOW_HALO_TRANSPORT=direct, but this MPI cannot send from device "
+                        "memory (not CUDA-aware): unset it or use staged");
+        return false;
+    }
+    throw Error("CAPFLOW_HALO_TRANSPORT is '" + choice + "'; allowed: staged, direct (or unset)");
+}
+
 } // namespace
 
 template <class Real>
@@ -57,10 +80,13 @@ HaloExchange<Real>::HaloExchange(Communicator& comm, const SlabDecomposition& sl
         m_send_down = DeviceBuffer<Real>(face);
         m_from_below = DeviceBuffer<Real>(face);
         m_from_above = DeviceBuffer<Real>(face);
-        m_host_send_up.resize(face);
-        m_host_send_down.resize(face);
-        m_host_from_below.resize(face);
-        m_host_from_above.resize(face);
+        m_host_staged = choose_host_staging();
+        if (m_host_staged) {
+            m_host_send_up.resize(face);
+            m_host_send_down.resize(face);
+            m_host_from_below.resize(face);
+            m_host_from_above.resize(face);
+        }
     }
 }
 
@@ -73,6 +99,15 @@ void HaloExchange<Real>::start(const Real* f)
     pack(f, m_n_cells, m_n_slice, nl, face_velocities(+1), m_send_up.data());
     pack(f, m_n_cells, m_n_slice, 1, face_velocities(-1), m_send_down.data());
     const std::size_t bytes = static_cast<std::size_t>(m_face) * sizeof(Real);
+    if (!m_host_staged) {
+        m_comm.post_receive(m_from_below.data(), bytes, m_slabs.lower(), tag_up);
+        m_comm.post_receive(m_from_above.data(), bytes, m_slabs.upper(), tag_down);
+        // MPI reads the face buffers outside any stream: the packing must be done.
+        memory::synchronize();
+        m_comm.post_send(m_send_up.data(), bytes, m_slabs.upper(), tag_up);
+        m_comm.post_send(m_send_down.data(), bytes, m_slabs.lower(), tag_down);
+        return;
+    }
     m_comm.post_receive(m_host_from_below.data(), bytes, m_slabs.lower(), tag_up);
     m_comm.post_receive(m_host_from_above.data(), bytes, m_slabs.upper(), tag_down);
     m_send_up.copy_to_host(m_host_send_up);
@@ -100,8 +135,10 @@ void HaloExchange<Real>::finish(Real* f)
         return;
     }
     m_comm.wait();
-    m_from_below.copy_from_host(m_host_from_below);
-    m_from_above.copy_from_host(m_host_from_above);
+    if (m_host_staged) {
+        m_from_below.copy_from_host(m_host_from_below);
+        m_from_above.copy_from_host(m_host_from_above);
+    }
     unpack(m_from_below.data(), m_n_cells, m_n_slice, 0, face_velocities(+1), f);
     unpack(m_from_above.data(), m_n_cells, m_n_slice, nl + 1, face_velocities(-1), f);
 }

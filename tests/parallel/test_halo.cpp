@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace capflow::parallel {
@@ -66,6 +68,24 @@ TEST(Halo, FacePopulationsArriveInTheNeighboursGhosts)
     for (int q = 0; q < lbm::n_velocities; ++q)
         for (Index k = 1; k <= nl; ++k)
             EXPECT_EQ(out[q * n + k * n_slice], f[q * n + k * n_slice]);
+}
+
+TEST(Halo, TransportFollowsTheMpiAndTheEnvironment)
+{
+    // ctest runs this binary with the default (on the CPU backend MPI takes the buffers
+    // themselves) and once with CAPFLOW_HALO_TRANSPORT=staged: the staged run must really
+    // stage, or the host-copy path would go untested.
+    Communicator comm = Communicator::world();
+    if (comm.size() == 1)
+        GTEST_SKIP() << "one rank exchanges no messages";
+    const SlabDecomposition slabs = SlabDecomposition::make(8, comm.size(), comm.rank());
+    const HaloExchange<double> halo(comm, slabs, 6);
+    const char* forced = std::getenv("CAPFLOW_HALO_TRANSPORT");
+    const std::string choice = forced ? forced : "";
+    if (choice == "staged")
+        EXPECT_TRUE(halo.host_staged());
+    else
+        EXPECT_EQ(halo.host_staged(), !Communicator::accepts_backend_memory());
 }
 
 } // namespace

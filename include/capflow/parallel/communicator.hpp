@@ -1,8 +1,10 @@
 #pragma once
 /// The ranks of a run: a thin layer over MPI_COMM_WORLD that the physics layers call
 /// for reductions and exchanges. Without MPI (or on one rank) every call is local, so
-/// the same code serves 1 and N ranks. Host buffers only: the GPU machine's Open MPI
-/// is not CUDA-aware, so device data is staged through the host by the callers.
+/// the same code serves 1 and N ranks. Buffers are host memory unless
+/// accepts_backend_memory() says MPI can read and write the backend's memory itself
+/// (always with the CPU backend; with CUDA only for a CUDA-aware MPI, which the GPU
+/// machine's Open MPI is not): otherwise callers stage device data through the host.
 
 #include <cstddef>
 #include <cstdint>
@@ -50,6 +52,9 @@ public:
     void post_receive(void* data, std::size_t bytes, int from, int tag);
     void wait();
     void barrier() const;
+    /// Whether MPI takes pointers to backend memory (DeviceBuffer data): the CPU backend,
+    /// or a CUDA-aware MPI that says so at run time (MPIX_Query_cuda_support).
+    static bool accepts_backend_memory();
 
 private:
     int m_rank = 0, m_size = 1;

@@ -6,6 +6,11 @@
 /// host, post the messages) and finish (wait, unpack), so the interior of the slab can
 /// be computed while the faces travel.
 ///
+/// Transport: MPI reads and writes the device face buffers directly where it accepts
+/// backend memory (the CPU backend; a CUDA-aware MPI), else they are staged through
+/// host copies. CAPFLOW_HALO_TRANSPORT = staged | direct in the environment forces one
+/// (direct where MPI cannot take device pointers is an error).
+///
 /// Local layout: slice 0 and slice nl + 1 are ghosts, 1 .. nl the slab.
 
 #include "capflow/core/config.hpp"
@@ -28,11 +33,14 @@ public:
     void finish(Real* f);
     /// Bytes this rank sends per exchange (both faces).
     double bytes_sent() const { return 2.0 * static_cast<double>(m_face) * sizeof(Real); }
+    /// True when the faces go through host copies.
+    bool host_staged() const { return m_host_staged; }
 
 private:
     Communicator& m_comm;
     SlabDecomposition m_slabs;
     Index m_n_slice, m_face, m_n_cells;
+    bool m_host_staged = false;
     DeviceBuffer<Real> m_send_up, m_send_down, m_from_below, m_from_above;
     std::vector<Real> m_host_send_up, m_host_send_down, m_host_from_below, m_host_from_above;
 };
