@@ -243,20 +243,22 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     print_stages(stages, log);
 
     const std::string checkpoint_dir = out_dir + "/checkpoints";
+#if defined(CAPFLOW_USE_HDF5)
     std::string restart_file = restart;
     if (restart == "latest") {
         restart_file = io::latest_checkpoint(checkpoint_dir);
         if (restart_file.empty())
             throw InputError("--restart", "no checkpoint in " + checkpoint_dir);
     }
-#if defined(CAPFLOW_USE_HDF5)
     if (!restart_file.empty()) {
         restore_checkpoint(simulation, scene, restart_file);
         fmt::print(log, "restarted from {} at step {} (t* = {:.6g})\n", restart_file, sim.step(),
                    sim.t_star());
     }
 #else
-    if (!restart_file.empty() || scene.run.checkpoint_every > 0.0)
+    if (!restart.empty())
+        throw InputError("--restart", "restarts need a build with HDF5");
+    if (scene.run.checkpoint_every > 0.0)
         throw InputError("run.checkpoint_every", "checkpoints need a build with HDF5");
 #endif
     const long first_step = sim.step();
@@ -615,6 +617,7 @@ int verify_checkpoint(const std::string& path, std::ostream& out)
                h.nx, h.ny, h.nz, h.precision, membrane.positions.size() / 3, h.version);
     return h.restartable ? exit_done : exit_bad_input;
 #else
+    fmt::print(out, "{}: cannot be read: this build has no HDF5\n", path);
     throw InputError(path, "this build has no HDF5");
 #endif
 }
