@@ -224,10 +224,12 @@ int bench(const BenchOptions& o, std::ostream& out)
         launches.push_back(lbm::CellLaunch::box);
     if (o.cells == "both" || o.cells == "fluid")
         launches.push_back(lbm::CellLaunch::fluid_cells);
-    if (precisions.empty() || kernels.empty() || launches.empty())
-        throw InputError("--precision/--kernel/--cells", "use fp32 | fp64 | both, "
-                                                         "specialised | generic | both and "
-                                                         "box | fluid | both");
+    if (precisions.empty())
+        throw InputError("--precision", "is '" + o.precision + "'; allowed: fp32, fp64, both");
+    if (kernels.empty())
+        throw InputError("--kernel", "is '" + o.kernel + "'; allowed: specialised, generic, both");
+    if (launches.empty())
+        throw InputError("--cells", "is '" + o.cells + "'; allowed: box, fluid, both");
 
     std::ofstream json;
     if (!o.json.empty())

@@ -597,7 +597,7 @@ int run_scene(const io::Scene& scene, const std::string& out_dir, const std::str
     return run_with<double>(scene, out_dir, restart, log);
 }
 
-int verify_checkpoint(const std::string& path, std::ostream& out)
+int verify_checkpoint(const std::string& path, [[maybe_unused]] std::ostream& out)
 {
 #if defined(CAPFLOW_USE_HDF5)
     const parallel::Communicator self = parallel::Communicator::self();
@@ -617,7 +617,6 @@ int verify_checkpoint(const std::string& path, std::ostream& out)
                h.nx, h.ny, h.nz, h.precision, membrane.positions.size() / 3, h.version);
     return h.restartable ? exit_done : exit_bad_input;
 #else
-    fmt::print(out, "{}: cannot be read: this build has no HDF5\n", path);
     throw InputError(path, "this build has no HDF5");
 #endif
 }

@@ -39,7 +39,7 @@ void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real
 {
     for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
         if (k1) {
-            const Vec3 k4 = velocity_at(kind, grid, velocity, x[node] + 1.0 * k3[node]);
+            const Vec3 k4 = velocity_at(kind, grid, velocity, x[node] + k3[node]);
             u[node] = k4;
             x[node] += (1.0 / 6.0) * (k1[node] + 2.0 * k2[node] + 2.0 * k3[node] + k4);
         } else {
