@@ -75,8 +75,14 @@ void print_parameters(const io::Scene& scene, const io::LatticeUnits& u,
                    "(lattice units), r_c0/R = {:.4g}\n",
                    scene.capsule->capillary, u.shear_modulus, u.bending_modulus, u.volume_stiffness,
                    scene.capsule->initial_radial_position);
+    if (scene.capsule)
+        fmt::print(out,
+                   "membrane         Ks = {:.4g} (lattice units), edges of about {:.3g} cells\n",
+                   u.area_modulus, u.mesh_spacing);
     fmt::print(out, "run              {} steps to t* = {:.6g}, sample every {} steps\n", u.n_steps,
                scene.run.t_star_end, u.sample_interval);
+    for (const std::string& caution : u.cautions)
+        fmt::print(out, "caution          {}\n", caution);
 }
 
 void print_stages(const std::vector<std::string>& stages, std::ostream& out)

@@ -18,6 +18,38 @@ std::string str(double value)
     return out.str();
 }
 
+/// The stiffest membrane, in lattice units, this code has integrated stably in the
+/// paper's cases (docs/validation.md): Fig. 2 at Ca = 0.05, Ks = 10.08 at tau = 10, with
+/// MRT only; its coarse version, Ks = 20.2, blew up with every collision operator.
+constexpr double area_modulus_caution = 10.1;
+
+void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
+{
+    const CapsuleScene& k = *scene.capsule;
+    u.area_modulus = k.law == membrane::LawKind::skalak ? u.shear_modulus * (1.0 + 2.0 * k.skalak_c)
+                                                        : 3.0 * u.shear_modulus;
+    // Edge of the equilateral triangle with the icosphere's area per triangle,
+    // 4 pi a0^2 / (20 4^level).
+    u.mesh_spacing = u.a0 * std::sqrt(4.0 * std::numbers::pi / (5.0 * std::sqrt(3.0))) /
+                     std::pow(2.0, k.mesh_level);
+    if (u.mesh_spacing > support)
+        u.cautions.push_back("capsule.mesh_level: membrane edges of about " + str(u.mesh_spacing) +
+                             " cells exceed the " + to_string(scene.numerics.delta) +
+                             " kernel's half-width (" + str(support) +
+                             "): fluid can pass between nodes; raise mesh_level");
+    if (u.area_modulus > area_modulus_caution)
+        u.cautions.push_back("capsule.Ca: area modulus Ks = " + str(u.area_modulus) +
+                             " in lattice units, above the " + str(area_modulus_caution) +
+                             " this code has integrated stably (explicit coupling); raise Ca or "
+                             "channel.cells_per_a0 (Gs falls as 1/resolution at fixed tau)");
+    else if (u.area_modulus > 0.5 * area_modulus_caution && u.tau > 5.0 &&
+             scene.numerics.collision != lbm::CollisionKind::mrt)
+        u.cautions.push_back("numerics.collision: at tau = " + str(u.tau) +
+                             " with Ks = " + str(u.area_modulus) +
+                             " BGK and TRT barely damp the ghost moments the membrane excites "
+                             "(the paper's Fig. 2 at Ca = 0.05 blew up with both); use mrt");
+}
+
 } // namespace
 
 LatticeUnits derive_units(const Scene& scene)
@@ -95,10 +127,24 @@ LatticeUnits derive_units(const Scene& scene)
         u.shear_modulus = u.viscosity * u.shear_rate * u.a0 / k.capillary;
         u.bending_modulus = k.bending_modulus * u.shear_modulus * u.a0 * u.a0;
         u.volume_stiffness = k.volume_stiffness * u.shear_modulus / u.a0;
+        const double support = ibm::delta_half_width(scene.numerics.delta);
+        if (u.a0 < 2.0 * support)
+            throw InputError("channel.cells_per_a0",
+                             "gives a capsule radius of " + str(u.a0) + " cells; the " +
+                                 to_string(scene.numerics.delta) + " kernel needs at least " +
+                                 str(2.0 * support) +
+                                 " (its support must not span the capsule, or the membrane's "
+                                 "opposite sides spread into the same cells)");
+        if (c.shape != geometry::Shape::plates && u.a0 + 0.5 > u.half_width)
+            throw InputError("channel.radius_over_a0",
+                             "is " + str(c.radius_over_a0) +
+                                 ": the capsule does not fit in the channel; allowed "
+                                 "radius_over_a0 >= " +
+                                 str(1.0 + 0.5 / u.a0) + " at " + str(u.a0) + " cells per a0");
+        add_capsule_cautions(scene, u, support);
         // The membrane must start inside the fluid with at least half a cell to the wall
         // (the kernel's support may reach solid cells: they hold the wall's zero velocity
         // and take no force).
-        const double support = ibm::delta_half_width(scene.numerics.delta);
         const double outer = k.initial_radial_position * u.half_width + u.a0;
         if (c.shape != geometry::Shape::plates && outer + 0.5 > u.half_width)
             throw InputError(

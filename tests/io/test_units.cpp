@@ -74,5 +74,53 @@ TEST(Units, ShearDrive)
     EXPECT_DOUBLE_EQ(c.lower_wall_velocity, -0.02);
 }
 
+/// The key an InputError names, or "" where the scene is accepted.
+std::string refused_key(const std::string& text)
+{
+    try {
+        derive_units(parse_scene(text, "capsule.toml"));
+    } catch (const InputError& e) {
+        return e.key();
+    }
+    return "";
+}
+
+TEST(Units, RefusesACapsuleTheChannelOrTheKernelCannotHold)
+{
+    // a0 = 8 cells in a tube of R = 0.9 a0: the sphere is wider than the tube.
+    EXPECT_EQ(refused_key("[channel]\nradius_over_a0 = 0.9\ncells_per_a0 = 8\n[capsule]\n"),
+              "channel.radius_over_a0");
+    // a0 = 3 cells with the 4-point kernel (4 cells of support): the stencils of the
+    // membrane's opposite sides overlap everywhere inside; Roma's 3 cells fit.
+    EXPECT_EQ(refused_key("[channel]\ncells_per_a0 = 3\n[capsule]\n"), "channel.cells_per_a0");
+    EXPECT_EQ(refused_key("[channel]\ncells_per_a0 = 3\n[capsule]\n[numerics]\ndelta = "
+                          "\"roma3\"\n"),
+              "");
+}
+
+TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
+{
+    // The paper's Fig. 5 tube (16 cells per a0, tau = 1.7): Ca = 0.05, Skalak C = 100:
+    // Gs = nu gamma a0 / Ca = 0.4 (0.05/160) 16 / 0.05 = 0.04, Ks = 201 Gs = 8.04.
+    const std::string fig5 = "[flow]\nRe = 10.0\nmax_velocity = 0.05\n[capsule]\nCa = 0.05\n";
+    const LatticeUnits paper = derive_units(parse_scene(fig5, "fig5.toml"));
+    EXPECT_NEAR(paper.area_modulus, 201.0 * 0.04, 1e-12);
+    // Level 4 on a0 = 16: the equal-area edge sqrt(4 pi/(5 sqrt 3)) 16/16 = 1.20 cells.
+    EXPECT_NEAR(paper.mesh_spacing, 1.2046, 1e-4);
+    EXPECT_TRUE(paper.cautions.empty());
+    // Ca = 0.02: Ks = 20.1, above the stiffest membrane integrated stably.
+    const LatticeUnits stiff = derive_units(parse_scene(
+        "[flow]\nRe = 10.0\nmax_velocity = 0.05\n[capsule]\nCa = 0.02\n", "stiff.toml"));
+    ASSERT_EQ(stiff.cautions.size(), 1u);
+    EXPECT_EQ(stiff.cautions[0].rfind("capsule.Ca:", 0), 0u);
+    // Level 2 on a0 = 16: edges of 4.8 cells, beyond the kernel's half-width of 2.
+    const LatticeUnits coarse = derive_units(parse_scene(fig5 + "mesh_level = 2\n", "m.toml"));
+    ASSERT_EQ(coarse.cautions.size(), 1u);
+    EXPECT_EQ(coarse.cautions[0].rfind("capsule.mesh_level:", 0), 0u);
+    // The neo-Hookean area modulus is 3 Gs (small-strain limit of its tensions).
+    const LatticeUnits soft = derive_units(parse_scene(fig5 + "law = \"neo-hookean\"\n", "n.toml"));
+    EXPECT_NEAR(soft.area_modulus, 3.0 * 0.04, 1e-12);
+}
+
 } // namespace
 } // namespace capflow::io

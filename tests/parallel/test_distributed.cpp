@@ -116,7 +116,7 @@ TEST(Distributed, TheForceFieldIsReadOnlyInTheForcedSlicesAcrossThePeriodicEnd)
 [channel]
 radius_over_a0 = 2.5
 length_over_a0 = 4.0
-cells_per_a0 = 2
+cells_per_a0 = 4
 [flow]
 Re = 10.0
 [capsule]

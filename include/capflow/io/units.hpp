@@ -15,6 +15,7 @@
 #include "capflow/io/scene.hpp"
 
 #include <string>
+#include <vector>
 
 namespace capflow::io {
 
@@ -47,6 +48,12 @@ struct LatticeUnits {
     double shear_modulus = 0.0;    ///< Gs
     double bending_modulus = 0.0;  ///< k_b = (k_b/(Gs a0^2)) Gs a0^2
     double volume_stiffness = 0.0; ///< k_v = (k_v a0/Gs) Gs / a0
+    double area_modulus = 0.0;     ///< Ks: Gs (1 + 2C) Skalak, 3 Gs neo-Hookean
+    double mesh_spacing = 0.0;     ///< typical membrane edge in cells (equal-area estimate)
+
+    /// Choices that run but may cost accuracy or stability (printed by check and run),
+    /// each naming its scene key.
+    std::vector<std::string> cautions;
 };
 
 /// Derives lattice units and checks stability and accuracy limits.
