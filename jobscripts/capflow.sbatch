@@ -7,7 +7,9 @@
 #
 # One GPU per task (rank); the channel is split along z over the tasks. Set CAPFLOW to
 # the binary (default: build/cuda/src/capflow) and CAPFLOW_MAX_CHAIN to bound the
-# number of continuations (default 50).
+# number of continuations (default 50), CAPFLOW_SRUN_MPI to the srun MPI plugin (default
+# pmix: Open MPI 4 and 5 start under srun only through PMIx where the cluster's
+# MpiDefault is none; `srun --mpi=list` shows the site's).
 #SBATCH --job-name=capflow
 #SBATCH --ntasks=1
 #SBATCH --gpus-per-task=1
@@ -23,6 +25,10 @@ capflow=${CAPFLOW:-build/cuda/src/capflow}
 chain=${CAPFLOW_CHAIN:-0}
 max_chain=${CAPFLOW_MAX_CHAIN:-50}
 
+if [[ ! -x "$capflow" ]] && ! command -v "$capflow" > /dev/null; then
+  echo "capflow.sbatch: no capflow binary at '$capflow' (set CAPFLOW)"; exit 2
+fi
+
 restart=()
 if compgen -G "$out/checkpoints/checkpoint_*.h5" > /dev/null; then
   restart=(--restart latest)
@@ -30,7 +36,7 @@ fi
 
 # The solver runs in the background so that this shell can take the signal and pass it
 # on (a batch shell waiting in the foreground never runs its trap).
-srun --kill-on-bad-exit=1 "$capflow" run "$scene" --out "$out" "${restart[@]}" &
+srun --mpi="${CAPFLOW_SRUN_MPI:-pmix}" --kill-on-bad-exit=1 "$capflow" run "$scene" --out "$out" "${restart[@]}" &
 solver=$!
 trap 'echo "capflow.sbatch: time limit near, asking capflow to checkpoint"; kill -USR1 $solver' USR1
 wait $solver
@@ -45,7 +51,16 @@ case $code in
       echo "capflow.sbatch: stopped after $max_chain continuations"; exit 4
     fi
     echo "capflow.sbatch: checkpoint written, submitting continuation $((chain + 1))"
-    CAPFLOW_CHAIN=$((chain + 1)) sbatch --ntasks="${SLURM_NTASKS:-1}" "$0" "$scene" "$out" ;;
+    # The continuation asks for what this job got, command-line overrides included
+    # (resubmitting "$0" alone would fall back to the #SBATCH lines above).
+    same=(--ntasks="${SLURM_NTASKS:-1}" --job-name="${SLURM_JOB_NAME:-capflow}")
+    [[ -n "${SLURM_CPUS_PER_TASK:-}" ]] && same+=(--cpus-per-task="$SLURM_CPUS_PER_TASK")
+    [[ -n "${SLURM_GPUS_PER_TASK:-}" ]] && same+=(--gpus-per-task="$SLURM_GPUS_PER_TASK")
+    [[ -n "${SLURM_JOB_PARTITION:-}" ]] && same+=(--partition="$SLURM_JOB_PARTITION")
+    [[ -n "${SLURM_JOB_ACCOUNT:-}" ]] && same+=(--account="$SLURM_JOB_ACCOUNT")
+    limit=$(squeue -h -j "${SLURM_JOB_ID:-0}" -o %l 2> /dev/null || true)
+    [[ -n "$limit" && "$limit" != UNLIMITED && "$limit" != INVALID ]] && same+=(--time="$limit")
+    CAPFLOW_CHAIN=$((chain + 1)) sbatch "${same[@]}" "$0" "$scene" "$out" ;;
   3) echo "capflow.sbatch: numerical blow-up (see $out/blowup.h5; the last good checkpoints are kept)" ;;
   2) echo "capflow.sbatch: bad input (see the log)" ;;
   *) echo "capflow.sbatch: capflow exited with $code" ;;

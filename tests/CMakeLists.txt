@@ -55,6 +55,11 @@ if(CAPFLOW_ENABLE_HDF5)
                    ${CMAKE_CURRENT_BINARY_DIR}/signals)
   set_tests_properties(cli.signals_and_kill PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "PASS"
     FAIL_REGULAR_EXPRESSION "FAIL" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+  add_test(NAME cli.restart_outputs
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/io/test_restart_outputs.sh $<TARGET_FILE:capflow>
+                   ${CMAKE_CURRENT_BINARY_DIR}/restart_outputs)
+  set_tests_properties(cli.restart_outputs PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "PASS"
+    FAIL_REGULAR_EXPRESSION "FAIL" ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
 if(CAPFLOW_ENABLE_HDF5)
   find_program(CAPFLOW_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -45,9 +45,12 @@ std::string json_number(double value)
     return std::isfinite(value) ? fmt::format("{:.10g}", value) : "null";
 }
 
+/// The shortest text that reads back as the same double: a restarted run's summary
+/// analyses the rows before the restart from timeseries.csv, exactly as the run that
+/// never stopped analyses them from memory.
 std::string csv_number(double value)
 {
-    return std::isfinite(value) ? fmt::format("{:.12g}", value) : "nan";
+    return std::isfinite(value) ? fmt::format("{}", value) : "nan";
 }
 
 void print_parameters(const io::Scene& scene, const io::LatticeUnits& u,
@@ -457,6 +460,16 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         write_profile();
         if (snapshot_interval > 0)
             snapshot();
+    } else {
+        // The rows from the checkpoint's step on were dropped above (a run stopped between
+        // its checkpoint and that step's sample has none): the restored state gives them
+        // again, as the run that never stopped wrote them.
+        if (first_step % u.sample_interval == 0 && !write_sample()) {
+            dump_blow_up();
+            return exit_blow_up;
+        }
+        if (first_step % u.profile_interval == 0)
+            write_profile();
     }
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
