@@ -324,10 +324,12 @@ FlowSample FluidSimulation<Real>::sample() const
     const auto near_axis = [](int count, int index) {
         return count % 2 == 0 ? (index == count / 2 - 1 || index == count / 2) : index == count / 2;
     };
-    double flow = 0.0, error2 = 0.0, exact2 = 0.0, centre = 0.0, centre_exact = 0.0;
-    double umax = 0.0;
-    int where[3] = {0, 0, 0};
-    long n_centre = 0;
+    // The exact velocity and the role of each cross-section node, shared by the slices.
+    const std::size_t n_section = static_cast<std::size_t>(nx) * ny;
+    std::vector<double> exact_velocity(n_section, 0.0);
+    std::vector<char> centre_node(n_section, 0);
+    double exact2_section = 0.0, centre_exact_section = 0.0;
+    long n_centre_section = 0;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             const std::size_t sn = static_cast<std::size_t>(j) * nx + i;
@@ -335,39 +337,54 @@ FlowSample FluidSimulation<Real>::sample() const
                 continue;
             const double ue =
                 m_exact ? m_exact->velocity(m_channel.node_x(i), m_channel.node_y(j), t) : 0.0;
-            const bool centre_node =
-                near_axis(nx, i) && near_axis(ny, j) && m_channel.shape != geometry::Shape::plates;
-            const bool plates_centre =
-                m_channel.shape == geometry::Shape::plates && near_axis(ny, j);
-            for (int k = 1; k <= nl; ++k) {
-                const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
-                const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
-                flow += uz;
-                error2 += ux * ux + uy * uy + (uz - ue) * (uz - ue);
-                exact2 += ue * ue;
-                const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
-                // A NaN wins, so that a blow-up is located where it starts.
-                if (!(speed <= umax)) {
-                    umax = std::isnan(umax) ? umax : speed;
-                    where[0] = i;
-                    where[1] = j;
-                    where[2] = m_slabs.local_begin() + k - 1;
-                }
-                if (centre_node || plates_centre) {
-                    centre += uz;
-                    centre_exact += ue;
-                    ++n_centre;
-                }
+            exact_velocity[sn] = ue;
+            exact2_section += ue * ue;
+            const bool plates = m_channel.shape == geometry::Shape::plates;
+            if (plates ? near_axis(ny, j) : near_axis(nx, i) && near_axis(ny, j)) {
+                centre_node[sn] = 1;
+                centre_exact_section += ue;
+                ++n_centre_section;
             }
         }
-    double sums[6] = {flow, error2, exact2, centre, centre_exact, static_cast<double>(n_centre)};
-    m_comm.sum(sums, 6);
-    flow = sums[0];
-    error2 = sums[1];
-    exact2 = sums[2];
-    centre = sums[3];
-    centre_exact = sums[4];
-    n_centre = std::lround(sums[5]);
+    // Sums per slice (flow, error, centreline), added in global slice order: the same
+    // samples on any number of ranks.
+    std::vector<double> per_slice(3 * static_cast<std::size_t>(nl), 0.0);
+    double umax = 0.0;
+    int where[3] = {0, 0, 0};
+    for (int k = 1; k <= nl; ++k) {
+        double flow = 0.0, error2 = 0.0, centre = 0.0;
+        for (std::size_t sn = 0; sn < n_section; ++sn) {
+            if (m_links.kind[sn] == 0)
+                continue;
+            const std::size_t c = sn + static_cast<std::size_t>(k) * n_section;
+            const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
+            const double ue = exact_velocity[sn];
+            flow += uz;
+            error2 += ux * ux + uy * uy + (uz - ue) * (uz - ue);
+            const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
+            // A NaN wins, so that a blow-up is located where it starts.
+            if (!(speed <= umax)) {
+                umax = std::isnan(umax) ? umax : speed;
+                where[0] = static_cast<int>(sn % nx);
+                where[1] = static_cast<int>(sn / nx);
+                where[2] = m_slabs.local_begin() + k - 1;
+            }
+            if (centre_node[sn])
+                centre += uz;
+        }
+        per_slice[3 * (k - 1)] = flow;
+        per_slice[3 * (k - 1) + 1] = error2;
+        per_slice[3 * (k - 1) + 2] = centre;
+    }
+    double flow = 0.0, error2 = 0.0, centre = 0.0;
+    const std::vector<double> all_slices = m_comm.all_gather(per_slice);
+    for (std::size_t q = 0; q < all_slices.size(); q += 3) {
+        flow += all_slices[q];
+        error2 += all_slices[q + 1];
+        centre += all_slices[q + 2];
+    }
+    const double exact2 = exact2_section * nz, centre_exact = centre_exact_section * nz;
+    const long n_centre = n_centre_section * nz;
     // The largest speed over the ranks, and where it is (NaN counted as the largest).
     const std::vector<double> all =
         m_comm.all_gather({std::isnan(umax) ? std::numeric_limits<double>::infinity() : umax,
@@ -405,8 +422,11 @@ FlowProfile FluidSimulation<Real>::profile() const
     const double t = static_cast<double>(m_step), H = m_channel.half_width;
     const bool tube = m_channel.shape == geometry::Shape::tube;
     const int n_bins = tube ? static_cast<int>(std::ceil(H)) : ny;
-    std::vector<double> coordinate(n_bins, 0.0), velocity(n_bins, 0.0), exact(n_bins, 0.0);
+    // Bins of the cross-section (the same in every slice); the velocity summed per slice
+    // and the slices added in global order: the same profile on any number of ranks.
+    std::vector<double> coordinate(n_bins, 0.0), exact(n_bins, 0.0);
     std::vector<long> count(n_bins, 0);
+    std::vector<int> bin_of(static_cast<std::size_t>(nx) * ny, -1);
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             const std::size_t sn = static_cast<std::size_t>(j) * nx + i;
@@ -422,28 +442,29 @@ FlowProfile FluidSimulation<Real>::profile() const
             } else if (m_channel.shape == geometry::Shape::duct && std::abs(x) > 0.5 + 1e-9) {
                 continue; // the duct's profile is the mid-plane column(s)
             }
-            const double ue = m_exact ? m_exact->velocity(x, y, t) : not_a_number;
-            for (int k = 1; k <= nl; ++k) {
-                const std::size_t c = sn + static_cast<std::size_t>(k) * nx * ny;
-                coordinate[bin] += position;
-                velocity[bin] += u[2 * n + c];
-                exact[bin] += ue;
-                ++count[bin];
-            }
+            bin_of[sn] = bin;
+            coordinate[bin] += position;
+            exact[bin] += m_exact ? m_exact->velocity(x, y, t) : not_a_number;
+            ++count[bin];
         }
-    std::vector<double> counts(count.begin(), count.end());
-    m_comm.sum(coordinate.data(), coordinate.size());
-    m_comm.sum(velocity.data(), velocity.size());
-    m_comm.sum(exact.data(), exact.size());
-    m_comm.sum(counts.data(), counts.size());
-    for (int b = 0; b < n_bins; ++b)
-        count[b] = std::lround(counts[b]);
+    std::vector<double> per_slice(static_cast<std::size_t>(nl) * n_bins, 0.0);
+    for (int k = 1; k <= nl; ++k)
+        for (std::size_t sn = 0; sn < bin_of.size(); ++sn)
+            if (bin_of[sn] >= 0)
+                per_slice[static_cast<std::size_t>(k - 1) * n_bins + bin_of[sn]] +=
+                    u[2 * n + sn + static_cast<std::size_t>(k) * bin_of.size()];
+    std::vector<double> velocity(n_bins, 0.0);
+    const std::vector<double> all_slices = m_comm.all_gather(per_slice);
+    for (std::size_t q = 0; q < all_slices.size(); ++q)
+        velocity[q % n_bins] += all_slices[q];
+    const int nz = m_channel.nz;
     FlowProfile p;
     p.t_star = t_star();
     for (int b = 0; b < n_bins; ++b)
         if (count[b] > 0) {
             p.coordinate.push_back(coordinate[b] / count[b]);
-            p.velocity.push_back(velocity[b] / count[b] / m_units.max_velocity);
+            p.velocity.push_back(velocity[b] / (static_cast<double>(count[b]) * nz) /
+                                 m_units.max_velocity);
             p.exact.push_back(exact[b] / count[b] / m_units.max_velocity);
         }
     return p;

@@ -48,10 +48,18 @@ t_star_end = 1.0
         for (std::size_t c = 0; c < nl * n_slice; ++c)
             differing += mine[q * nl * n_slice + c] != all[q * nz * n_slice + begin * n_slice + c];
     EXPECT_EQ(differing, 0u) << "populations differing from the single-rank run";
-    // The reduced samples agree to their summation round-off.
+    // The samples and the profile sum per slice in global slice order: bitwise the
+    // single rank's too (so timeseries.csv and profiles.csv do not depend on the ranks).
     const FlowSample a = distributed.sample(), b = alone.sample();
-    EXPECT_NEAR(a.flow_rate, b.flow_rate, 1e-13 * std::abs(b.flow_rate));
-    EXPECT_NEAR(a.l2_error, b.l2_error, 1e-12 * b.l2_error);
+    EXPECT_EQ(a.flow_rate, b.flow_rate);
+    EXPECT_EQ(a.l2_error, b.l2_error);
+    EXPECT_EQ(a.centreline_velocity, b.centreline_velocity);
+    EXPECT_EQ(a.centreline_velocity_exact, b.centreline_velocity_exact);
+    EXPECT_EQ(a.max_velocity, b.max_velocity);
+    const FlowProfile pa = distributed.profile(), pb = alone.profile();
+    EXPECT_EQ(pa.coordinate, pb.coordinate);
+    EXPECT_EQ(pa.velocity, pb.velocity);
+    EXPECT_EQ(pa.exact, pb.exact);
 }
 
 TEST(Distributed, CapsuleCrossingRanksAndThePeriodicEndFollowsTheSingleRankRun)
