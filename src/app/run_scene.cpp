@@ -584,6 +584,10 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     for (std::size_t i = 0; i < stages.size(); ++i)
         summary << (i ? ", " : "") << json_string(stages[i]);
     summary << "],\n";
+    summary << "  \"cautions\": [";
+    for (std::size_t i = 0; i < u.cautions.size(); ++i)
+        summary << (i ? ", " : "") << json_string(u.cautions[i]);
+    summary << "],\n";
     if (capsule)
         summary << "  \"capsule\": " << capsule_summary(scene, u, sample_times, capsule_samples)
                 << ",\n";
