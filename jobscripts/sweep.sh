@@ -7,6 +7,8 @@
 #
 # The template must contain the lines 'Re = ...', 'Ca = ...' and
 # 'pulsation_frequency = ...' (as inputs/paper/fig5_*.toml do); f* = 0 is steady.
+# CAPFLOW_SBATCH_OPTIONS is added to every sbatch (the site's partition, account, time
+# limit, ...): e.g. CAPFLOW_SBATCH_OPTIONS="--partition=gpu --time=12:00:00".
 set -euo pipefail
 template=${1:?template scene}
 dir=${2:?sweep folder}
@@ -33,5 +35,7 @@ for re in $res; do
 done
 echo "$n scenes in $dir (each checked with capflow check)"
 for name in $(cat "$dir/members.txt"); do
-  sbatch --job-name="capflow-$name" "$here/capflow.sbatch" "$dir/$name.toml" "$dir/$name"
+  # shellcheck disable=SC2086 # the options are words on purpose
+  sbatch --job-name="capflow-$name" ${CAPFLOW_SBATCH_OPTIONS:-} "$here/capflow.sbatch" \
+    "$dir/$name.toml" "$dir/$name"
 done
