@@ -37,6 +37,11 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
                              " cells exceed the " + to_string(scene.numerics.delta) +
                              " kernel's half-width (" + str(support) +
                              "): fluid can pass between nodes; raise mesh_level");
+    else if (u.mesh_spacing < 1.0)
+        u.cautions.push_back("capsule.mesh_level: membrane edges of about " + str(u.mesh_spacing) +
+                             " cells, shorter than a lattice cell: node modes finer than the "
+                             "kernel are not damped by the fluid; a capsule at rest on the axis "
+                             "has been seen to wrinkle slowly (docs/validation.md)");
     if (u.area_modulus > area_modulus_caution)
         u.cautions.push_back("capsule.Ca: area modulus Ks = " + str(u.area_modulus) +
                              " in lattice units, above the " + str(area_modulus_caution) +

@@ -117,6 +117,10 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     const LatticeUnits coarse = derive_units(parse_scene(fig5 + "mesh_level = 2\n", "m.toml"));
     ASSERT_EQ(coarse.cautions.size(), 1u);
     EXPECT_EQ(coarse.cautions[0].rfind("capsule.mesh_level:", 0), 0u);
+    // Level 5 on a0 = 16: edges of 0.60 cells, finer than the lattice.
+    const LatticeUnits fine = derive_units(parse_scene(fig5 + "mesh_level = 5\n", "f.toml"));
+    ASSERT_EQ(fine.cautions.size(), 1u);
+    EXPECT_EQ(fine.cautions[0].rfind("capsule.mesh_level:", 0), 0u);
     // The neo-Hookean area modulus is 3 Gs (small-strain limit of its tensions).
     const LatticeUnits soft = derive_units(parse_scene(fig5 + "law = \"neo-hookean\"\n", "n.toml"));
     EXPECT_NEAR(soft.area_modulus, 3.0 * 0.04, 1e-12);
