@@ -464,11 +464,12 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         // The rows from the checkpoint's step on were dropped above (a run stopped between
         // its checkpoint and that step's sample has none): the restored state gives them
         // again, as the run that never stopped wrote them.
-        if (first_step % u.sample_interval == 0 && !write_sample()) {
+        const bool last = first_step == u.n_steps;
+        if ((first_step % u.sample_interval == 0 || last) && !write_sample()) {
             dump_blow_up();
             return exit_blow_up;
         }
-        if (first_step % u.profile_interval == 0)
+        if (first_step % u.profile_interval == 0 || last)
             write_profile();
     }
     using clock = std::chrono::steady_clock;
