@@ -61,7 +61,7 @@ namespace {
 /// bound on the device, the next prepare() its z range on the host.
 void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
 {
-    summary.sum.start(n, NodeSummary{0.0, infinity, -infinity}, [=] CAPFLOW_HD(Index i) {
+    summary.sum.start(n, NodeSummary{0.0, infinity, -infinity}, [=] CAPFLOW_LAMBDA(Index i) {
         return NodeSummary{ibm::force_bound_term(f[i]), x[i].z, x[i].z};
     });
 }
@@ -142,7 +142,7 @@ int CapsuleStage<Real>::owner() const
 {
     const Vec3* x = m_x.data();
     const double mean_z =
-        reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) { return x[i].z; }) /
+        reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_LAMBDA(Index i) { return x[i].z; }) /
         m_membrane.n_nodes();
     return m_slabs.owner_of(static_cast<long>(std::floor(mean_z + 0.5)));
 }
@@ -206,12 +206,12 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
         interpolate(x, k2, k1, 0.5);
         interpolate(x, k3, k2, 0.5);
         interpolate(x, k4, k3, 1.0);
-        for_each(n, [=] CAPFLOW_HD(Index i) {
+        for_each(n, [=] CAPFLOW_LAMBDA(Index i) {
             x[i] += (1.0 / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         });
     } else {
         interpolate(x, k1);
-        for_each(n, [=] CAPFLOW_HD(Index i) { x[i] += k1[i]; });
+        for_each(n, [=] CAPFLOW_LAMBDA(Index i) { x[i] += k1[i]; });
     }
     // The owner (the rank holding the capsule's centre) projects the volume and computes
     // the membrane forces; the others receive its nodes and forces.
@@ -259,7 +259,7 @@ long CapsuleStage<Real>::nodes_outside() const
     const int shape = static_cast<int>(m_channel.shape);
     const int tube = static_cast<int>(geometry::Shape::tube);
     const int plates = static_cast<int>(geometry::Shape::plates);
-    return reduce(m_membrane.n_nodes(), 0L, [=] CAPFLOW_HD(Index i) {
+    return reduce(m_membrane.n_nodes(), 0L, [=] CAPFLOW_LAMBDA(Index i) {
         const double dx = x[i].x - ax, dy = x[i].y - ay;
         bool inside;
         if (shape == tube)
@@ -285,7 +285,7 @@ double CapsuleStage<Real>::largest_value() const
     const Vec3* f = m_force.data();
     const double ax = m_axis_x, ay = m_axis_y;
     // A sum of magnitudes: any NaN or infinity in a node makes it non-finite.
-    return reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_HD(Index i) {
+    return reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_LAMBDA(Index i) {
         const double z_check = std::isfinite(x[i].z) ? 0.0 : x[i].z;
         return std::fabs(x[i].x - ax) + std::fabs(x[i].y - ay) + std::fabs(f[i].x) +
                std::fabs(f[i].y) + std::fabs(f[i].z) + z_check;

@@ -28,7 +28,7 @@ template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
                           const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k, double s)
 {
-    for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
+    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
         u[node] = velocity_at(kind, grid, velocity, k ? x[node] + s * k[node] : x[node]);
     });
 }
@@ -37,7 +37,7 @@ template <class Real>
 void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
                              Vec3* u, Index n_nodes, const Vec3* k1, const Vec3* k2, const Vec3* k3)
 {
-    for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
+    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
         if (k1) {
             const Vec3 k4 = velocity_at(kind, grid, velocity, x[node] + k3[node]);
             u[node] = k4;
@@ -59,7 +59,7 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
         z_first = 0;
         n_z = grid.nz;
     }
-    for_each(n_slice * n_z, [=] CAPFLOW_HD(Index i) {
+    for_each(n_slice * n_z, [=] CAPFLOW_LAMBDA(Index i) {
         const int k = grid.local_slice(z_first + static_cast<int>(i / n_slice));
         if (k < 0)
             return;

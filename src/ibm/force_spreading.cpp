@@ -59,14 +59,14 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
 
     if (!bound) {
         reduce_into(
-            n_nodes, 0.0, [=] CAPFLOW_HD(Index i) { return force_bound_term(force[i]); },
+            n_nodes, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return force_bound_term(force[i]); },
             m_bound.data());
         bound = m_bound.data();
     }
     unsigned long long* sums = m_sums.data();
     unsigned long long* lost = m_lost.data();
     const DeltaKind kind = m_kind;
-    for_each(n_nodes, [=] CAPFLOW_HD(Index node) {
+    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
         const double scale = fixed_point_scale(*bound);
         const Vec3 f = force[node];
         for_stencil(kind, g, x[node], [&](Index cell, double w) {
@@ -87,7 +87,7 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
     });
     // Back to the field's precision; the sums are left zero for the next spread.
     const Index n = g.n_cells();
-    for_each(n_box, [=] CAPFLOW_HD(Index box) {
+    for_each(n_box, [=] CAPFLOW_LAMBDA(Index box) {
         const int k = g.local_slice(z_first + static_cast<int>(box / n_slice));
         if (k < 0)
             return;

@@ -66,7 +66,7 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
     const LatticeView<Real> v = lattice.view(wall);
     const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
-    for_each(lattice.n_cells(), [=] CAPFLOW_HD(Index cell) {
+    for_each(lattice.n_cells(), [=] CAPFLOW_LAMBDA(Index cell) {
         const Index n = v.n_cells;
         const Index slice_node = cell % v.shape.n_slice();
         if (v.kind[slice_node] == 0) {
@@ -96,7 +96,7 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
         z_first = 0;
         n_z = nz;
     }
-    for_each(n_slice * n_z, [=] CAPFLOW_HD(Index i) {
+    for_each(n_slice * n_z, [=] CAPFLOW_LAMBDA(Index i) {
         const Index n = v.n_cells;
         int k = (z_first + static_cast<int>(i / n_slice)) % nz;
         if (k < 0)
@@ -124,7 +124,7 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
     const Real* uz = uz_slice.data();
     const Index n = lattice.n_cells(), n_slice = lattice.shape().n_slice();
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
-    for_each(n, [=] CAPFLOW_HD(Index cell) {
+    for_each(n, [=] CAPFLOW_LAMBDA(Index cell) {
         Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by,
                         uz[cell % n_slice] - Real(0.5) * bz};
         CAPFLOW_UNROLL
@@ -140,7 +140,7 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
     const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
     const Index n_slice = v.shape.n_slice();
-    return segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_HD(Index slice, Index node) {
+    return segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_LAMBDA(Index slice, Index node) {
         if (v.kind[node] == 0)
             return 0.0;
         const Index cell = (first_slice + slice) * n_slice + node;
@@ -157,7 +157,7 @@ void shift_density(Lattice<Real>& lattice, double delta)
 {
     Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
-    for_each(lattice.n_cells(), [=] CAPFLOW_HD(Index cell) {
+    for_each(lattice.n_cells(), [=] CAPFLOW_LAMBDA(Index cell) {
         if (v.kind[cell % v.shape.n_slice()] == 0)
             return;
         CAPFLOW_UNROLL

@@ -29,7 +29,7 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         const std::uint32_t* nodes = lattice.fluid_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each(n_slices * n_fluid, [=] CAPFLOW_HD(Index i) {
+        for_each(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / n_fluid;
             const std::uint32_t packed = nodes[j - s * n_fluid];
@@ -40,7 +40,7 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each(n_slices * n_slice, [=] CAPFLOW_HD(Index i) { cell(first_cell + i); });
+    for_each(n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision>

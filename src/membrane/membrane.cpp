@@ -79,7 +79,7 @@ void Membrane::project_volume(Vec3* x)
     ProjectionSums* sums = m_projection_sums.data();
     reduce_into(
         n_nodes(), ProjectionSums{0.0, 0.0},
-        [=] CAPFLOW_HD(Index i) {
+        [=] CAPFLOW_LAMBDA(Index i) {
             const Vec3 origin = x[0];
             Vec3 g;
             for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
@@ -93,7 +93,7 @@ void Membrane::project_volume(Vec3* x)
         },
         sums);
     const double v0 = m_reference_volume;
-    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+    for_each(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
         const double step = (v0 - sums->six_volume / 6.0) / sums->gradient_norm2;
         x[i] += step * gradient[i];
     });
@@ -114,7 +114,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     // two are independent, and the gather below needs both.
     const Index n_tri = n_triangles();
     const Index n_elements = n_tri + (bending ? static_cast<Index>(m_hinges.size()) : 0);
-    for_each(n_elements, [=] CAPFLOW_HD(Index e) {
+    for_each(n_elements, [=] CAPFLOW_LAMBDA(Index e) {
         if (e < n_tri) {
             const int i0 = tri[3 * e], i1 = tri[3 * e + 1], i2 = tri[3 * e + 2];
             element_forces(law, ref[e], x[i0], x[i1], x[i2], tri_force + 3 * e);
@@ -135,7 +135,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     const int* t_entries = m_triangle_entries.data();
     const int* h_offset = m_hinge_offset.data();
     const int* h_entries = m_hinge_entries.data();
-    for_each(n_nodes(), [=] CAPFLOW_HD(Index i) {
+    for_each(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
         Vec3 sum;
         Vec3 volume_gradient;
         for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
@@ -156,7 +156,7 @@ double Membrane::volume(const Vec3* x) const
 {
     const int* tri = m_triangles.data();
     return reduce(n_triangles(), 0.0,
-                  [=] CAPFLOW_HD(Index t) {
+                  [=] CAPFLOW_LAMBDA(Index t) {
                       return dot(x[tri[3 * t]], cross(x[tri[3 * t + 1]], x[tri[3 * t + 2]]));
                   }) /
            6.0;
@@ -168,7 +168,7 @@ MembraneEnergy Membrane::energy(const Vec3* x) const
     const MembraneLaw law = m_parameters.law;
     const int* tri = m_triangles.data();
     const ReferenceElement* ref = m_elements.data();
-    e.strain = reduce(n_triangles(), 0.0, [=] CAPFLOW_HD(Index t) {
+    e.strain = reduce(n_triangles(), 0.0, [=] CAPFLOW_LAMBDA(Index t) {
         const ElementStrain s =
             element_strain(ref[t], x[tri[3 * t]], x[tri[3 * t + 1]], x[tri[3 * t + 2]]);
         return ref[t].area * strain_energy_density(law, s.i1, s.i2);
@@ -177,7 +177,7 @@ MembraneEnergy Membrane::energy(const Vec3* x) const
         const double kb = m_parameters.bending_modulus;
         const Hinge* hinges = m_hinges.data();
         const double* theta0 = m_theta0.data();
-        e.bending = reduce(static_cast<Index>(m_hinges.size()), 0.0, [=] CAPFLOW_HD(Index h) {
+        e.bending = reduce(static_cast<Index>(m_hinges.size()), 0.0, [=] CAPFLOW_LAMBDA(Index h) {
             const Hinge g = hinges[h];
             return kb *
                    (1.0 - std::cos(dihedral_angle(x[g.a], x[g.b], x[g.c], x[g.d]) - theta0[h]));

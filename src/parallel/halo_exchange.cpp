@@ -34,7 +34,7 @@ FaceVelocities face_velocities(int dz)
 template <class Real>
 void pack(const Real* f, Index n, Index n_slice, Index slice, FaceVelocities v, Real* out)
 {
-    for_each(5 * n_slice, [=] CAPFLOW_HD(Index i) {
+    for_each(5 * n_slice, [=] CAPFLOW_LAMBDA(Index i) {
         const Index j = i / n_slice, s = i % n_slice;
         out[i] = f[v.q[j] * n + slice * n_slice + s];
     });
@@ -43,7 +43,7 @@ void pack(const Real* f, Index n, Index n_slice, Index slice, FaceVelocities v, 
 template <class Real>
 void unpack(const Real* in, Index n, Index n_slice, Index slice, FaceVelocities v, Real* f)
 {
-    for_each(5 * n_slice, [=] CAPFLOW_HD(Index i) {
+    for_each(5 * n_slice, [=] CAPFLOW_LAMBDA(Index i) {
         const Index j = i / n_slice, s = i % n_slice;
         f[v.q[j] * n + slice * n_slice + s] = in[i];
     });
@@ -125,7 +125,7 @@ void HaloExchange<Real>::finish(Real* f)
         // launch (this is on every step's path).
         const FaceVelocities up = face_velocities(+1), down = face_velocities(-1);
         const Index n = m_n_cells, n_slice = m_n_slice;
-        for_each(10 * n_slice, [=] CAPFLOW_HD(Index i) {
+        for_each(10 * n_slice, [=] CAPFLOW_LAMBDA(Index i) {
             const Index j = i / n_slice, s = i % n_slice;
             if (j < 5)
                 f[up.q[j] * n + s] = f[up.q[j] * n + nl * n_slice + s];

@@ -21,17 +21,18 @@ namespace {
 // private TestBody of a gtest class: the kernels under test live in free functions.
 void add_pattern(int* data, Index n)
 {
-    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
+    for_each(n, [=] CAPFLOW_LAMBDA(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
 }
 
 double sum_of_indices(Index n)
 {
-    return reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); });
+    return reduce(n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return static_cast<double>(i); });
 }
 
 double harmonic_sum(Index n)
 {
-    return reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); });
+    return reduce(n, 0.0,
+                  [=] CAPFLOW_LAMBDA(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); });
 }
 
 /// Sum of the indices left on the device by reduce_into, then copied back.
@@ -39,7 +40,7 @@ double sum_of_indices_on_device(Index n)
 {
     DeviceBuffer<double> result(1);
     reduce_into(
-        n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i); }, result.data());
+        n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return static_cast<double>(i); }, result.data());
     return result.to_host()[0];
 }
 
@@ -56,12 +57,13 @@ Range pending_range(const DeviceBuffer<double>& values, DeviceBuffer<double>& la
 {
     const double* v = values.data();
     PendingSum<Range> pending;
-    pending.start(static_cast<Index>(values.size()), Range{1e300, -1e300}, [=] CAPFLOW_HD(Index i) {
-        return Range{v[i], v[i]};
-    });
+    pending.start(static_cast<Index>(values.size()), Range{1e300, -1e300},
+                  [=] CAPFLOW_LAMBDA(Index i) {
+                      return Range{v[i], v[i]};
+                  });
     // Work queued after start() must not change what the pending sum reads.
     double* w = later.data();
-    for_each(static_cast<Index>(later.size()), [=] CAPFLOW_HD(Index i) { w[i] = -5.0; });
+    for_each(static_cast<Index>(later.size()), [=] CAPFLOW_LAMBDA(Index i) { w[i] = -5.0; });
     return pending.value();
 }
 
@@ -80,17 +82,18 @@ std::vector<double> two_streams(Index n)
         const StreamScope in(side);
         // Several passes, so that the default stream would overtake them without the event.
         for (int pass = 0; pass < 8; ++pass)
-            for_each(n, [=] CAPFLOW_HD(Index i) { pa[i] = static_cast<double>(i % 97) + pass; });
+            for_each(n,
+                     [=] CAPFLOW_LAMBDA(Index i) { pa[i] = static_cast<double>(i % 97) + pass; });
         reduce_into(
-            n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i % 89); }, ps);
+            n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return static_cast<double>(i % 89); }, ps);
         filled.record();
     }
     reduce_into(
-        n, 0.0, [=] CAPFLOW_HD(Index i) { return static_cast<double>(i % 83); }, ps + 1);
+        n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return static_cast<double>(i % 83); }, ps + 1);
     filled.wait();
-    for_each(n, [=] CAPFLOW_HD(Index i) { pb[i] = 2.0 * pa[i]; });
+    for_each(n, [=] CAPFLOW_LAMBDA(Index i) { pb[i] = 2.0 * pa[i]; });
     const std::vector<double> s = sums.to_host();
-    return {reduce(n, 0.0, [=] CAPFLOW_HD(Index i) { return pb[i]; }), s[0], s[1]};
+    return {reduce(n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return pb[i]; }), s[0], s[1]};
 }
 
 /// Values written in a scoped stream and copied back inside its scope.
@@ -100,7 +103,7 @@ std::vector<int> copied_in_scope(Index n)
     const StreamScope in(side);
     DeviceBuffer<int> out(static_cast<std::size_t>(n));
     int* o = out.data();
-    for_each(n, [=] CAPFLOW_HD(Index i) { o[i] = static_cast<int>(3 * i); });
+    for_each(n, [=] CAPFLOW_LAMBDA(Index i) { o[i] = static_cast<int>(3 * i); });
     return out.to_host();
 }
 

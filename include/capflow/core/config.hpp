@@ -14,6 +14,18 @@
 #define CAPFLOW_DEVICE_COMPILER 0
 #endif
 
+// The marker of a lambda that for_each, reduce or segmented_reduce runs. With the CUDA
+// backend those always launch kernels, so the lambda is device code only. A __host__
+// __device__ lambda would be wrapped by nvcc in a type-erased holder whose copy calls a
+// function pointer that is set per translation unit: a lambda in a template instantiated
+// in two units (fill<float>) then jumped to a null pointer on its first copy, and every
+// launch paid a heap allocation. A __device__ lambda is a plain struct of its captures.
+#if defined(__CUDACC__) && defined(CAPFLOW_USE_CUDA)
+#define CAPFLOW_LAMBDA __device__
+#else
+#define CAPFLOW_LAMBDA
+#endif
+
 // Full unrolling of the 19-velocity loops. The host pass of nvcc hands pragmas to
 // g++, which rejects "unroll"; in a CUDA build the host copy is not the hot path.
 #if defined(__CUDA_ARCH__)

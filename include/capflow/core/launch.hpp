@@ -313,7 +313,7 @@ private:
 template <class T>
 void fill(T* data, Index n, T value)
 {
-    for_each(n, [=] CAPFLOW_HD(Index i) { data[i] = value; });
+    for_each(n, [=] CAPFLOW_LAMBDA(Index i) { data[i] = value; });
 }
 
 } // namespace capflow
