@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -478,8 +479,11 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     double stepping_seconds = 0.0;
     bool blew_up = false, stopped = false;
     while (sim.step() < u.n_steps && !stopped) {
-        const long chunk_end =
-            std::min(u.n_steps, (sim.step() / u.sample_interval + 1) * u.sample_interval);
+        // A chunk ends at the next sample or profile step: profile_every need not be a
+        // multiple of sample_every.
+        const long next_sample = (sim.step() / u.sample_interval + 1) * u.sample_interval;
+        const long next_profile = (sim.step() / u.profile_interval + 1) * u.profile_interval;
+        const long chunk_end = std::min({u.n_steps, next_sample, next_profile});
         const auto chunk_start = clock::now();
         bool capsule_left = false;
         while (sim.step() < chunk_end && !capsule_left && !stopped) {
@@ -506,7 +510,10 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
         }
         memory::synchronize();
         stepping_seconds += std::chrono::duration<double>(clock::now() - chunk_start).count();
-        if (!write_sample()) {
+        // Off the sample grid only to report why the run stops there.
+        const bool sample_now = sim.step() % u.sample_interval == 0 || sim.step() == u.n_steps ||
+                                stopped || capsule_left;
+        if (sample_now && !write_sample()) {
             blew_up = true;
             dump_blow_up();
             break;

@@ -2,7 +2,10 @@
 # A run continued from a checkpoint writes the outputs of the run that never stopped:
 # timeseries.csv, profiles.csv and summary.json byte for byte (the wall time and the
 # first step aside), both from the end-of-run checkpoint of a shorter run and from a
-# checkpoint in the middle, where a sample and a profile fall on the checkpoint's step.
+# checkpoint in the middle, where a sample falls on the checkpoint's step. profile_every
+# (0.4) is off the sample grid (0.25) and the middle checkpoint (t* = 1) off its own:
+# the run writes a profile at every profile step all the same, and the restart none at
+# the checkpoint.
 # Usage: test_restart_outputs.sh CAPFLOW WORKDIR
 set -uo pipefail
 capflow=$1
@@ -25,7 +28,7 @@ initial_radial_position = 0.3
 [run]
 t_star_end = $1
 sample_every = 0.25
-profile_every = 0.5
+profile_every = 0.4
 checkpoint_every = 1.0
 progress_every = 1000.0
 SCENE
@@ -43,6 +46,9 @@ same() {
     fail "$1/summary.json differs from the uninterrupted run"
 }
 run "$work/long.toml" --out "$work/straight"
+profile_times=$(tail -n +2 "$work/straight/profiles.csv" | cut -d, -f1 | uniq | tr '\n' ' ')
+[[ "$profile_times" == "0 0.4 0.8 1.2 1.6 2 2.4 2.8 3.2 3.6 4 " ]] ||
+  fail "profiles at t* = $profile_times, expected every 0.4 from 0 to 4"
 run "$work/short.toml" --out "$work/continued"
 run "$work/long.toml" --out "$work/continued" --restart latest
 same continued
