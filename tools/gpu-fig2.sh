@@ -3,7 +3,8 @@
 # runs (Ca = 0.05, 0.2, 1.2; 16 cells per a0, 80 x 80 x 320, level-4 mesh) side by side
 # on the one card, to t* = T_STAR_END or until TIME_LIMIT seconds, whichever comes
 # first. A run stopped by the limit gets SIGTERM, checkpoints and writes its summary
-# (C1 fitted over what it reached). Results (csv, summary.json, logs) land in $OUT.
+# (C1 fitted over what it reached). Results (csv, summary.json, logs) land in
+# $OUT/fig2.tgz: the device tool returns at most 8 files.
 #
 # Usage (repository root, GPU machine): tools/gpu-fig2.sh [T_STAR_END] [TIME_LIMIT]
 set -euo pipefail
@@ -29,10 +30,8 @@ for ca in 0.05 0.2 1.2; do
     --out "$work/ca$ca" > "$work/ca$ca.log" 2>&1 &
 done
 wait || true
+tar czf "$result_dir/fig2.tgz" --exclude='*.h5' --exclude='*.xmf' -C "$work" .
 for ca in 0.05 0.2 1.2; do
-  mkdir -p "$result_dir/ca$ca"
-  cp "$work/ca$ca.log" "$work/fig2_ca$ca.toml" "$result_dir/ca$ca/"
-  cp "$work/ca$ca"/{timeseries.csv,summary.json} "$result_dir/ca$ca/" 2> /dev/null || true
   echo "=== Ca = $ca"
   tail -4 "$work/ca$ca.log"
   grep -E '"(fit_c1|fit_c2|fit_rms_log_residual|focusing_time|t_star|mlups)"' "$work/ca$ca/summary.json" 2> /dev/null || true

@@ -18,10 +18,16 @@ std::string str(double value)
     return out.str();
 }
 
-/// The stiffest membrane, in lattice units, this code has integrated stably in the
-/// paper's cases (docs/validation.md): Fig. 2 at Ca = 0.05, Ks = 10.08 at tau = 10, with
-/// MRT only; its coarse version, Ks = 20.2, blew up with every collision operator.
+/// Area moduli (lattice units) beyond which the explicit coupling has failed in the
+/// paper's cases (docs/validation.md). Fig. 2's coarse Ca = 0.05 (Ks = 20.2) blew up
+/// within 16 steps with every collision operator. At tau > 5 less suffices: Fig. 2 at
+/// Ca = 0.05 on the paper's lattice (Ks = 10.08, tau = 10) blew up within 1,500 steps on
+/// the GPU with BGK, TRT and MRT, in fp32 and fp64, with either integrator or kernel;
+/// at tau = 4-6 (Ks = 1.4-3.4, Gs falls as nu^2 at fixed Re) it ran, as Ca = 0.2
+/// (Ks = 2.5) at tau = 10 ran to t* = 20.
 constexpr double area_modulus_caution = 10.1;
+constexpr double area_modulus_caution_at_high_tau = 5.0;
+constexpr double high_tau = 5.0;
 
 void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
 {
@@ -47,12 +53,13 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
                              " in lattice units, above the " + str(area_modulus_caution) +
                              " this code has integrated stably (explicit coupling); raise Ca or "
                              "channel.cells_per_a0 (Gs falls as 1/resolution at fixed tau)");
-    else if (u.area_modulus > 0.5 * area_modulus_caution && u.tau > 5.0 &&
-             scene.numerics.collision != lbm::CollisionKind::mrt)
-        u.cautions.push_back("numerics.collision: at tau = " + str(u.tau) +
-                             " with Ks = " + str(u.area_modulus) +
-                             " BGK and TRT barely damp the ghost moments the membrane excites "
-                             "(the paper's Fig. 2 at Ca = 0.05 blew up with both); use mrt");
+    else if (u.area_modulus > area_modulus_caution_at_high_tau && u.tau > high_tau)
+        u.cautions.push_back("flow.tau: at tau = " + str(u.tau) +
+                             " the area modulus Ks = " + str(u.area_modulus) +
+                             " (lattice units) exceeds " + str(area_modulus_caution_at_high_tau) +
+                             "; the paper's Fig. 2 at Ca = 0.05 blew up so with every "
+                             "collision operator; lower flow.tau (at fixed Re, Ks falls as "
+                             "nu^2: tau = 5 gives Ks = 2.3 there)");
 }
 
 } // namespace

@@ -121,6 +121,25 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     const LatticeUnits fine = derive_units(parse_scene(fig5 + "mesh_level = 5\n", "f.toml"));
     ASSERT_EQ(fine.cautions.size(), 1u);
     EXPECT_EQ(fine.cautions[0].rfind("capsule.mesh_level:", 0), 0u);
+    // The paper's Fig. 2 at Ca = 0.05 (Re = 0.2, tau = 10): nu = 19/6, Vmax = Re nu / D,
+    // gamma = Vmax / 160, Gs = nu gamma 16 / 0.05 = 0.05014, Ks = 201 Gs = 10.08: below
+    // the general bound, above the one at tau > 5. At tau = 5 (nu = 1.5) Ks = 10.08
+    // (1.5 / (19/6))^2 = 2.26: no caution.
+    const std::string fig2 = "[flow]\nRe = 0.2\ntau = {}\n[capsule]\nCa = 0.05\n"
+                             "initial_radial_position = 0.55\n[numerics]\ncollision = "
+                             "\"mrt\"\n";
+    const auto fig2_at = [&](const char* tau) {
+        std::string text = fig2;
+        text.replace(text.find("{}"), 2, tau);
+        return derive_units(parse_scene(text, "fig2.toml"));
+    };
+    const LatticeUnits fig2_tau10 = fig2_at("10.0");
+    EXPECT_NEAR(fig2_tau10.area_modulus, 10.078, 1e-3);
+    ASSERT_EQ(fig2_tau10.cautions.size(), 1u);
+    EXPECT_EQ(fig2_tau10.cautions[0].rfind("flow.tau:", 0), 0u);
+    const LatticeUnits fig2_tau5 = fig2_at("5.0");
+    EXPECT_NEAR(fig2_tau5.area_modulus, 2.2616, 1e-3);
+    EXPECT_TRUE(fig2_tau5.cautions.empty());
     // The neo-Hookean area modulus is 3 Gs (small-strain limit of its tensions).
     const LatticeUnits soft = derive_units(parse_scene(fig5 + "law = \"neo-hookean\"\n", "n.toml"));
     EXPECT_NEAR(soft.area_modulus, 3.0 * 0.04, 1e-12);
