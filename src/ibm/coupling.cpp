@@ -22,32 +22,73 @@ CAPFLOW_HD inline Vec3 velocity_at(DeltaKind kind, const LatticeGrid& grid, cons
     return sum;
 }
 
+/// One lane's part of velocity_at: the stencil cells lane, lane + group_lanes, ...
+template <class Real>
+CAPFLOW_HD inline Vec3 velocity_part(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
+                                     const Vec3& p, int lane)
+{
+    const Index n = grid.n_cells();
+    Vec3 sum;
+    for (int point = lane; point < stencil_points; point += group_lanes) {
+        Index cell = 0;
+        double w = 0.0;
+        if (stencil_point(kind, grid, p, point, cell, w))
+            sum += w * Vec3{static_cast<double>(velocity[cell]),
+                            static_cast<double>(velocity[n + cell]),
+                            static_cast<double>(velocity[2 * n + cell])};
+    }
+    return sum;
+}
+
+/// finish(node, u) with u the velocity interpolated at position(node), in the layout.
+template <class Real, class Position, class Finish>
+void interpolate_each(CouplingLayout layout, DeltaKind kind, const LatticeGrid& grid,
+                      const Real* velocity, Index n_nodes, Position position, Finish finish)
+{
+    if (layout == CouplingLayout::per_node) {
+        for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
+            finish(node, velocity_at(kind, grid, velocity, position(node)));
+        });
+        return;
+    }
+    for_each_group_sum<Vec3>(
+        n_nodes,
+        [=] CAPFLOW_LAMBDA(Index node, int lane) {
+            return velocity_part(kind, grid, velocity, position(node), lane);
+        },
+        finish);
+}
+
 } // namespace
 
 template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
-                          const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k, double s)
+                          const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k, double s,
+                          CouplingLayout layout)
 {
-    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
-        u[node] = velocity_at(kind, grid, velocity, k ? x[node] + s * k[node] : x[node]);
-    });
+    interpolate_each(
+        layout, kind, grid, velocity, n_nodes,
+        [=] CAPFLOW_LAMBDA(Index node) { return k ? x[node] + s * k[node] : x[node]; },
+        [=] CAPFLOW_LAMBDA(Index node, const Vec3& v) { u[node] = v; });
 }
 
 template <class Real>
 void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
-                             Vec3* u, Index n_nodes, const Vec3* k1, const Vec3* k2, const Vec3* k3)
+                             Vec3* u, Index n_nodes, const Vec3* k1, const Vec3* k2, const Vec3* k3,
+                             CouplingLayout layout)
 {
-    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
-        if (k1) {
-            const Vec3 k4 = velocity_at(kind, grid, velocity, x[node] + k3[node]);
-            u[node] = k4;
-            x[node] += (1.0 / 6.0) * (k1[node] + 2.0 * k2[node] + 2.0 * k3[node] + k4);
-        } else {
-            const Vec3 v = velocity_at(kind, grid, velocity, x[node]);
+    // All lanes of a node read x[node] before their group's sum and lane 0 writes it
+    // after: the position moves only once its whole stencil has been read.
+    interpolate_each(
+        layout, kind, grid, velocity, n_nodes,
+        [=] CAPFLOW_LAMBDA(Index node) { return k1 ? x[node] + k3[node] : x[node]; },
+        [=] CAPFLOW_LAMBDA(Index node, const Vec3& v) {
             u[node] = v;
-            x[node] += v;
-        }
-    });
+            if (k1)
+                x[node] += (1.0 / 6.0) * (k1[node] + 2.0 * k2[node] + 2.0 * k3[node] + v);
+            else
+                x[node] += v;
+        });
 }
 
 template <class Real>
@@ -70,10 +111,11 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
     template void interpolate_velocity<Real>(DeltaKind, const LatticeGrid&, const Real*,           \
-                                             const Vec3*, Vec3*, Index, const Vec3*, double);      \
+                                             const Vec3*, Vec3*, Index, const Vec3*, double,       \
+                                             CouplingLayout);                                      \
     template void interpolate_and_advance<Real>(DeltaKind, const LatticeGrid&, const Real*, Vec3*, \
                                                 Vec3*, Index, const Vec3*, const Vec3*,            \
-                                                const Vec3*);                                      \
+                                                const Vec3*, CouplingLayout);                      \
     template void clear_slices<Real>(const LatticeGrid&, int, int, Real*);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)

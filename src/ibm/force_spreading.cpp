@@ -25,11 +25,39 @@ CAPFLOW_HD inline unsigned long long to_fixed(double value, double scale)
     return static_cast<unsigned long long>(static_cast<long long>(std::llrint(value * scale)));
 }
 
+/// Adds one stencil cell's share of a node's force to the fixed-point sums of the
+/// slices z_first .. z_first + n_z - 1 (modulo nz).
+struct SpreadInto {
+    unsigned long long* sums;
+    unsigned long long* lost;
+    LatticeGrid g;
+    Index n_slice, n_box;
+    int z_first, n_z;
+
+    CAPFLOW_HD void operator()(Index cell, double w, const Vec3& f, double scale) const
+    {
+        // The cell's place in the slices spread into.
+        const int global = static_cast<int>(cell / n_slice) - g.ghost + g.z_begin;
+        const int slot = wrap(global - z_first, g.nz);
+        if (slot >= n_z) {
+            // A node that moved beyond the slices (more than the padding in a step):
+            // counted, not written outside the sums.
+            atomic_add(lost, 1ULL);
+            return;
+        }
+        const Index box = static_cast<Index>(slot) * n_slice + cell % n_slice;
+        atomic_add(sums + box, to_fixed(w * f.x, scale));
+        atomic_add(sums + n_box + box, to_fixed(w * f.y, scale));
+        atomic_add(sums + 2 * n_box + box, to_fixed(w * f.z, scale));
+    }
+};
+
 } // namespace
 
 template <class Real>
-ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid)
-    : m_kind(kind), m_grid(grid), m_bound(1), m_lost(std::vector<unsigned long long>{0})
+ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid, CouplingLayout layout)
+    : m_kind(kind), m_layout(layout), m_grid(grid), m_bound(1),
+      m_lost(std::vector<unsigned long long>{0})
 {
 }
 
@@ -66,25 +94,23 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
     unsigned long long* sums = m_sums.data();
     unsigned long long* lost = m_lost.data();
     const DeltaKind kind = m_kind;
-    for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
-        const double scale = fixed_point_scale(*bound);
-        const Vec3 f = force[node];
-        for_stencil(kind, g, x[node], [&](Index cell, double w) {
-            // The cell's place in the slices spread into.
-            const int global = static_cast<int>(cell / n_slice) - g.ghost + g.z_begin;
-            const int slot = wrap(global - z_first, g.nz);
-            if (slot >= n_z) {
-                // A node that moved beyond the slices (more than the padding in a step):
-                // counted, not written outside the sums.
-                atomic_add(lost, 1ULL);
-                return;
-            }
-            const Index box = static_cast<Index>(slot) * n_slice + cell % n_slice;
-            atomic_add(sums + box, to_fixed(w * f.x, scale));
-            atomic_add(sums + n_box + box, to_fixed(w * f.y, scale));
-            atomic_add(sums + 2 * n_box + box, to_fixed(w * f.z, scale));
+    const SpreadInto add{sums, lost, g, n_slice, n_box, z_first, n_z};
+    if (m_layout == CouplingLayout::per_node) {
+        for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
+            const double scale = fixed_point_scale(*bound);
+            const Vec3 f = force[node];
+            for_stencil(kind, g, x[node], [&](Index cell, double w) { add(cell, w, f, scale); });
         });
-    });
+    } else {
+        // A thread per stencil cell: the integer sums do not depend on who adds first.
+        for_each(n_nodes * stencil_points, [=] CAPFLOW_LAMBDA(Index i) {
+            const Index node = i / stencil_points;
+            Index cell = 0;
+            double w = 0.0;
+            if (stencil_point(kind, g, x[node], static_cast<int>(i % stencil_points), cell, w))
+                add(cell, w, force[node], fixed_point_scale(*bound));
+        });
+    }
     // Back to the field's precision; the sums are left zero for the next spread.
     const Index n = g.n_cells();
     for_each(n_box, [=] CAPFLOW_LAMBDA(Index box) {

@@ -24,6 +24,20 @@ void add_pattern(int* data, Index n)
     for_each(n, [=] CAPFLOW_LAMBDA(Index i) { data[i] += 7 + static_cast<int>(i % 1000); });
 }
 
+/// Group g's lanes hold 1e16 (lane 0) and ones: the sum depends on the order of the adds.
+std::vector<double> group_sums(Index n_groups)
+{
+    DeviceBuffer<double> out(static_cast<std::size_t>(n_groups));
+    double* o = out.data();
+    for_each_group_sum<double>(
+        n_groups,
+        [=] CAPFLOW_LAMBDA(Index g, int lane) {
+            return lane == 0 ? 1e16 : static_cast<double>(1 + g % 2);
+        },
+        [=] CAPFLOW_LAMBDA(Index g, double sum) { o[g] = sum; });
+    return out.to_host();
+}
+
 double sum_of_indices(Index n)
 {
     return reduce(n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return static_cast<double>(i); });
@@ -165,6 +179,19 @@ TEST(Launch, ReduceIntoLeavesTheExactSumOnTheDevice)
     EXPECT_EQ(sum_of_indices_on_device(n),
               0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
     EXPECT_EQ(sum_of_indices_on_device(1), 0.0);
+}
+
+TEST(Launch, GroupSumsAddTheLanesInTheWarpTreeOrder)
+{
+    // Lane l adds lane l + 16, then l + 8, 4, 2, 1. With 1e16 in lane 0 (spacing 2 there)
+    // and c in the others, the tree gives 1e16 + c + 2c + 4c + 8c + 16c rounded at each
+    // step: 1e16 + 30 for c = 1 (a sum in lane order gives 1e16, the exact one 1e16 + 31),
+    // 1e16 + 62 for c = 2 (exact). Every backend must give these bits. 1001 groups: the
+    // last block is partly empty.
+    const std::vector<double> sums = group_sums(1001);
+    ASSERT_EQ(sums.size(), 1001u);
+    for (std::size_t g = 0; g < sums.size(); ++g)
+        ASSERT_EQ(sums[g], g % 2 == 0 ? 1e16 + 30.0 : 1e16 + 62.0) << "group " << g;
 }
 
 TEST(Launch, PendingSumReturnsTheRangeOfItsStart)

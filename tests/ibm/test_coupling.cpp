@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace capflow::ibm {
@@ -145,6 +146,70 @@ TEST_P(Coupling, SpreadingIsTheSameBitwiseInAnyNodeOrderAndExactToTheFixedPointU
         const double e = static_cast<double>(exact[c]);
         ASSERT_LE(std::abs(a[c] - e), 400 * 0.5 * unit + 1.2e-16 * std::abs(e)) << "entry " << c;
     }
+}
+
+/// Nodes inside and at the edges of the box: stencils cut by its x and y faces, and
+/// through the periodic end in z.
+Nodes nodes_to_the_edges()
+{
+    Nodes nodes = random_nodes(300);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> edge(-0.4, 1.6), z(-2.0, 18.0);
+    for (int i = 0; i < 100; ++i) {
+        const double e = edge(rng);
+        nodes.x.push_back({i % 2 ? e : grid.nx - 1 - e, i % 3 ? 9.0 + e : grid.ny - 1 - e, z(rng)});
+        nodes.f.push_back(nodes.f[static_cast<std::size_t>(i)]);
+    }
+    return nodes;
+}
+
+TEST_P(Coupling, ThreadPerStencilCellGivesTheThreadPerNodeResults)
+{
+    // The layouts visit the same cells with the same weights. Spreading adds integers:
+    // bitwise equal fields and lost counts. Interpolation sums 64 terms of size <= 1 in
+    // another order: each result within 64 x 2.2e-16 x 1 (1.5e-14) of the other; bound 2e-14.
+    const Nodes nodes = nodes_to_the_edges();
+    const auto n = static_cast<Index>(nodes.x.size());
+    DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
+    for (const auto& [z_first, n_z] : {std::pair{0, grid.nz}, std::pair{3, 7}}) {
+        DeviceBuffer<double> a(std::vector<double>(3 * n_cells, 0.0)), b(a.to_host());
+        ForceSpreading<double> by_node(GetParam(), grid, CouplingLayout::per_node),
+            by_cell(GetParam(), grid, CouplingLayout::per_stencil_cell);
+        by_node.spread(x.data(), f.data(), n, z_first, n_z, a.data());
+        by_cell.spread(x.data(), f.data(), n, z_first, n_z, b.data());
+        EXPECT_EQ(a.to_host(), b.to_host()) << "slices " << z_first << " + " << n_z;
+        EXPECT_EQ(by_node.lost_contributions(), by_cell.lost_contributions());
+        if (n_z < grid.nz) {
+            EXPECT_GT(by_node.lost_contributions(), 0u);
+        }
+    }
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<double> u(3 * n_cells);
+    for (double& v : u)
+        v = value(rng);
+    DeviceBuffer<double> field(u);
+    std::vector<Vec3> k_host(nodes.x.size());
+    for (Vec3& k : k_host)
+        k = {0.3 * value(rng), 0.3 * value(rng), 0.3 * value(rng)};
+    DeviceBuffer<Vec3> k(k_host), u_node(nodes.x.size()), u_cell(nodes.x.size());
+    const auto near = [](const std::vector<Vec3>& p, const std::vector<Vec3>& q, double tol) {
+        for (std::size_t i = 0; i < p.size(); ++i)
+            ASSERT_LT(norm(p[i] - q[i]), tol) << "node " << i;
+    };
+    interpolate_velocity(GetParam(), grid, field.data(), x.data(), u_node.data(), n, k.data(), 0.5,
+                         CouplingLayout::per_node);
+    interpolate_velocity(GetParam(), grid, field.data(), x.data(), u_cell.data(), n, k.data(), 0.5,
+                         CouplingLayout::per_stencil_cell);
+    near(u_node.to_host(), u_cell.to_host(), 2e-14);
+    // The advance moves each node by (k1 + 2 k2 + 2 k3 + k4) / 6 from where it was read.
+    DeviceBuffer<Vec3> x_node(nodes.x), x_cell(nodes.x);
+    interpolate_and_advance(GetParam(), grid, field.data(), x_node.data(), u_node.data(), n,
+                            k.data(), k.data(), k.data(), CouplingLayout::per_node);
+    interpolate_and_advance(GetParam(), grid, field.data(), x_cell.data(), u_cell.data(), n,
+                            k.data(), k.data(), k.data(), CouplingLayout::per_stencil_cell);
+    near(u_node.to_host(), u_cell.to_host(), 2e-14);
+    near(x_node.to_host(), x_cell.to_host(), 2e-14);
 }
 
 TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSpread)

@@ -22,6 +22,9 @@
 
 namespace capflow {
 
+/// Lanes of a group in for_each_group_sum: a warp on the GPU.
+inline constexpr int group_lanes = 32;
+
 #if defined(CAPFLOW_USE_CUDA)
 
 namespace detail {
@@ -116,7 +119,56 @@ std::vector<T> scratch_to_host(const T* device, Index n)
     return host;
 }
 
+/// v as held by the lane offset places up in the warp (all 32 lanes take part), moved
+/// as 32-bit words: exact for any T made of floats, doubles and integers.
+template <class T>
+__device__ T shuffle_down(T v, int offset)
+{
+    static_assert(sizeof(T) % sizeof(int) == 0, "shuffle_down moves 32-bit words");
+    constexpr int n_words = static_cast<int>(sizeof(T) / sizeof(int));
+    int words[n_words];
+    __builtin_memcpy(words, &v, sizeof(T));
+    for (int w = 0; w < n_words; ++w)
+        words[w] = __shfl_down_sync(0xffffffffu, words[w], offset);
+    __builtin_memcpy(&v, words, sizeof(T));
+    return v;
+}
+
+template <class T, class F, class Done>
+__global__ void __launch_bounds__(block_size) group_sum_kernel(Index n_groups, F f, Done done)
+{
+    static_assert(block_size % group_lanes == 0, "a group is a whole warp of a block");
+    const Index thread = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x;
+    const Index group = thread / group_lanes;
+    // Whole warps leave together: the shuffles below need all 32 lanes.
+    if (group >= n_groups)
+        return;
+    const int lane = static_cast<int>(threadIdx.x % group_lanes);
+    T sum = f(group, lane);
+    for (int offset = group_lanes / 2; offset > 0; offset /= 2)
+        sum = sum + shuffle_down(sum, offset);
+    if (lane == 0)
+        done(group, sum);
+}
+
 } // namespace detail
+
+/// For each group g < n_groups: the sum of f(g, lane) over its group_lanes lanes, in a
+/// fixed tree order (lane l adds lane l + 16, then l + 8, ..., the CPU backend the same),
+/// passed to done(g, sum). On the GPU a group is one warp: work of a few thousand items
+/// (membrane nodes) spread over 32 threads each fills the card.
+template <class T, class F, class Done>
+void for_each_group_sum(Index n_groups, F f, Done done)
+{
+    if (n_groups <= 0)
+        return;
+    const Index n_threads = n_groups * group_lanes;
+    const auto n_blocks =
+        static_cast<unsigned>((n_threads + detail::block_size - 1) / detail::block_size);
+    detail::group_sum_kernel<T>
+        <<<n_blocks, detail::block_size, 0, detail::current_stream()>>>(n_groups, f, done);
+    CAPFLOW_CHECK_LAUNCH();
+}
 
 /// One sum per segment, f(segment, i) for i < segment_length, in an order that depends
 /// only on segment_length: a segment's sum is the same whichever others are computed.
@@ -243,6 +295,22 @@ void for_each(Index n, F f)
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         f(i);
+}
+
+template <class T, class F, class Done>
+void for_each_group_sum(Index n_groups, F f, Done done)
+{
+    // The GPU's shuffle tree, lane by lane: the same sums bitwise.
+#pragma omp parallel for schedule(static)
+    for (Index g = 0; g < n_groups; ++g) {
+        T lanes[group_lanes];
+        for (int lane = 0; lane < group_lanes; ++lane)
+            lanes[lane] = f(g, lane);
+        for (int offset = group_lanes / 2; offset > 0; offset /= 2)
+            for (int lane = 0; lane < offset; ++lane)
+                lanes[lane] = lanes[lane] + lanes[lane + offset];
+        done(g, lanes[0]);
+    }
 }
 
 template <class T, class F>

@@ -17,13 +17,25 @@
 
 namespace capflow::ibm {
 
+/// How a coupling kernel divides its work over threads. per_node: a node's whole
+/// stencil in one loop, its weights computed once per dimension (the CPU's choice).
+/// per_stencil_cell: a group of group_lanes threads per node, each taking two of the
+/// 64 cells of the stencil box (the GPU's: a few thousand threads, one per node, leave
+/// the card mostly idle, each waiting on its 64 cells' loads or atomics in turn).
+/// Interpolated velocities differ between the two by the order of the sum (round-off);
+/// spread forces are bitwise the same (integer sums).
+enum class CouplingLayout { per_node, per_stencil_cell };
+
+inline constexpr CouplingLayout default_coupling_layout =
+    gpu_backend ? CouplingLayout::per_stencil_cell : CouplingLayout::per_node;
+
 /// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells),
 /// at the positions x[node] + s k[node] (an explicit Runge-Kutta stage; x alone when k is
 /// null), so that a stage's trial positions need no pass of their own.
 template <class Real>
 void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
                           const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k = nullptr,
-                          double s = 0.0);
+                          double s = 0.0, CouplingLayout layout = default_coupling_layout);
 
 /// The last stage of the node advance in the same pass, for a velocity field that is
 /// the whole interpolation (one rank): u = the velocity at x + k3 and x += (k1 + 2 k2 +
@@ -32,7 +44,8 @@ void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* v
 template <class Real>
 void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
                              Vec3* u, Index n_nodes, const Vec3* k1 = nullptr,
-                             const Vec3* k2 = nullptr, const Vec3* k3 = nullptr);
+                             const Vec3* k2 = nullptr, const Vec3* k3 = nullptr,
+                             CouplingLayout layout = default_coupling_layout);
 
 /// Zeroes the three components of the field in the global slices z_first .. z_first +
 /// n_z - 1 (modulo nz) that this rank holds.

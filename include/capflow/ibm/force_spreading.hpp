@@ -17,6 +17,7 @@
 
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/vec3.hpp"
+#include "capflow/ibm/coupling.hpp"
 #include "capflow/ibm/delta.hpp"
 #include "capflow/ibm/stencil.hpp"
 
@@ -33,7 +34,8 @@ CAPFLOW_HD inline double force_bound_term(const Vec3& f)
 template <class Real>
 class ForceSpreading {
 public:
-    ForceSpreading(DeltaKind kind, const LatticeGrid& grid);
+    ForceSpreading(DeltaKind kind, const LatticeGrid& grid,
+                   CouplingLayout layout = default_coupling_layout);
 
     /// Sets the force field (SoA x, y, z of grid.n_cells()) to the spread of the node
     /// forces in the global slices z_first .. z_first + n_z - 1 (mod nz) that this rank
@@ -51,6 +53,7 @@ public:
 
 private:
     DeltaKind m_kind;
+    CouplingLayout m_layout;
     LatticeGrid m_grid;
     DeviceBuffer<unsigned long long> m_sums; ///< fixed-point sums of the slices, zero between calls
     DeviceBuffer<double> m_bound;            ///< B of the current spread

@@ -74,4 +74,33 @@ CAPFLOW_HD inline void for_stencil(DeltaKind kind, const LatticeGrid& g, const V
     }
 }
 
+/// Cells of the widest stencil's box (4 x 4 x 4), the range of stencil_point's index.
+inline constexpr int stencil_points = 64;
+
+/// The point-th cell of the node's stencil box (x fastest, then y, then z): false where
+/// the stencil is narrower than 4 or the cell lies outside the box or on another rank.
+/// The cells and weights of for_stencil, one at a time, for work split over threads.
+CAPFLOW_HD inline bool stencil_point(DeltaKind kind, const LatticeGrid& g, const Vec3& p, int point,
+                                     Index& cell, double& weight)
+{
+    const int a = point % 4, b = (point / 4) % 4, c = point / 16;
+    const DeltaStencil sx = delta_stencil(kind, p.x), sy = delta_stencil(kind, p.y),
+                       sz = delta_stencil(kind, p.z);
+    if (a >= sx.count || b >= sy.count || c >= sz.count)
+        return false;
+    const int k = g.local_slice(sz.first + c);
+    const int j = sy.first + b;
+    if (k < 0 || j < 0 || j >= g.ny)
+        return false;
+    int i = sx.first + a;
+    if (g.periodic_x)
+        i = wrap(i, g.nx);
+    else if (i < 0 || i >= g.nx)
+        return false;
+    cell = static_cast<Index>(k) * g.nx * g.ny + static_cast<Index>(j) * g.nx + i;
+    weight = delta_weight(kind, sx.first + a - p.x) * delta_weight(kind, sy.first + b - p.y) *
+             delta_weight(kind, sz.first + c - p.z);
+    return true;
+}
+
 } // namespace capflow::ibm

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Where the time goes on the GPU (Nsight Compute): the fused fluid kernel's limiters
+# (speed of light, occupancy, warp stalls, memory workload) on the paper's lattice, and
+# the duration of every kernel of a capsule step (the coupling chain) on the paper's
+# Fig. 5 case. Results in $OUT/ncu-fluid.txt and $OUT/ncu-capsule.txt.
+# Usage (repository root, GPU machine, .carry carried): tools/gpu-profile.sh
+set -uo pipefail
+cd "$(dirname "$0")/.."
+result_dir=${OUT:-out}
+mkdir -p "$result_dir"
+export PATH=/usr/local/cuda/bin:$PATH
+export LD_LIBRARY_PATH="$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
+cmake -S . -B build/gpu -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+  -DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" \
+  -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib" > "$result_dir/configure.log" &&
+  cmake --build build/gpu -j 16 --target capflow > "$result_dir/build.log" 2>&1 ||
+  { tail -30 "$result_dir/build.log"; exit 1; }
+capflow=build/gpu/src/capflow
+for prec in fp32 fp64; do
+  timeout 120 ncu --clock-control none --kernel-name-base demangled \
+    --kernel-name regex:launch_stream_collide --launch-skip 5 --launch-count 1 \
+    --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
+    --section SchedulerStats --section MemoryWorkloadAnalysis \
+    "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
+    --kernel specialised --cells box --precision $prec --steps 4 --repeats 1 --warmup 2 \
+    > "$result_dir/ncu-fluid-$prec.txt" 2>&1
+  echo "=== fluid kernel, $prec"
+  grep -E "Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
+    "$result_dir/ncu-fluid-$prec.txt" | head -30
+done
+# Every kernel of a few capsule steps, after 20 steps of warm-up, timed one by one.
+timeout 180 ncu --clock-control none --kernel-name-base demangled --launch-skip 600 \
+  --launch-count 150 --metrics gpu__time_duration.sum --print-summary per-kernel \
+  "$capflow" bench --scene inputs/paper/fig5_ca0.05_A2.toml --steps 2 --repeats 1 --warmup 30 \
+  > "$result_dir/ncu-capsule.txt" 2>&1
+echo "=== kernels of the capsule step (fig5, fp32)"
+grep -E "^  [^ ].*\(|gpu__time_duration" "$result_dir/ncu-capsule.txt" | head -80
