@@ -8,13 +8,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 result_dir=${OUT:-out}
 mkdir -p "$result_dir"
-export PATH=/usr/local/cuda/bin:$PATH
-export LD_LIBRARY_PATH="$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
-cmake -S . -B build/gpu -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-  -DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" \
-  -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib" > "$result_dir/configure.log" &&
-  cmake --build build/gpu -j 16 --target capflow > "$result_dir/build.log" 2>&1 ||
-  { tail -30 "$result_dir/build.log"; exit 1; }
+source tools/gpu-build-solver.sh "$result_dir"
 capflow=build/gpu/src/capflow
 for prec in fp32 fp64; do
   timeout 120 ncu --clock-control none --kernel-name-base demangled \

@@ -132,6 +132,14 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     const double capsule =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
                       : 0.0;
+    // The coupling with a group of threads per node instead of one (docs/performance.md).
+    double step_by_cell = step, capsule_by_cell = capsule;
+    if (sim.capsule()) {
+        sim.capsule()->set_coupling_layout(ibm::CouplingLayout::per_stencil_cell);
+        step_by_cell = slowest(median_per_step(o, [&] { sim.advance(); }));
+        capsule_by_cell = slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }));
+        sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
+    }
     const double halo = slowest(median_per_step(o, [&] { sim.fluid().exchange_halo(); }));
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
     std::ostream null_stream(nullptr);
@@ -149,6 +157,9 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                    1e3 * capsule, step / fluid);
         fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; coupling not overlapped)\n",
                    "full step in sequence", 1e3 * sequential, sequential / fluid);
+        fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; 32 threads per node)\n",
+                   "full step, per stencil cell", 1e3 * step_by_cell, step_by_cell / fluid);
+        fmt::print(shown, "{:<28} {:>12.4f}\n", "capsule, per stencil cell", 1e3 * capsule_by_cell);
     }
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
                "halo exchange alone", 1e3 * halo, sim.fluid().halo_bytes());
@@ -176,10 +187,13 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
                              "\"sequential_step_s\": {:.6e}, "
                              "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
-                             "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}}}\n",
+                             "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
+                             "\"step_per_stencil_cell_s\": {:.6e}, "
+                             "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
-                             capsule, halo, sim.fluid().halo_bytes(), mlups);
+                             capsule, halo, sim.fluid().halo_bytes(), mlups, step_by_cell,
+                             capsule_by_cell);
     if (baseline)
         baseline->compare({{"device", device},
                            {"scene", scene.name},

@@ -127,7 +127,8 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
 template <class Real>
 void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u, const Vec3* k, double s) const
 {
-    ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes(), k, s);
+    ibm::interpolate_velocity(m_delta, m_grid, m_velocity.data(), x, u, m_membrane.n_nodes(), k, s,
+                              m_layout);
     if (m_slabs.n_ranks > 1) {
         // Each rank interpolated from the cells it holds: the sum is the velocity.
         std::vector<Vec3> host(static_cast<std::size_t>(m_membrane.n_nodes()));
@@ -196,9 +197,11 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
             interpolate(x, k1);
             interpolate(x, k2, k1, 0.5);
             interpolate(x, k3, k2, 0.5);
-            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k4, n, k1, k2, k3);
+            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k4, n, k1, k2, k3,
+                                         m_layout);
         } else {
-            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n);
+            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n, nullptr,
+                                         nullptr, nullptr, m_layout);
         }
     } else if (m_rk4) {
         // Each stage's velocity is summed over the ranks before the next uses it.

@@ -75,6 +75,14 @@ public:
     void restore(const std::vector<Vec3>& positions, const std::vector<Vec3>& forces,
                  FluidSimulation<Real>& fluid);
 
+    /// How the interpolations and the spreading divide their work over threads (the
+    /// same physics; bench times both).
+    void set_coupling_layout(ibm::CouplingLayout layout)
+    {
+        m_layout = layout;
+        m_spreading.set_layout(layout);
+    }
+
 private:
     /// Node positions and forces from `root` to every rank.
     void broadcast_from(int root);
@@ -90,6 +98,7 @@ private:
     parallel::SlabDecomposition m_slabs;
     ibm::DeltaKind m_delta;
     ibm::ForceSpreading<Real> m_spreading;
+    ibm::CouplingLayout m_layout = ibm::default_coupling_layout;
     bool m_rk4;
     membrane::Membrane m_membrane;
     double m_axis_x, m_axis_y;

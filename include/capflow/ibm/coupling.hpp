@@ -23,11 +23,11 @@ namespace capflow::ibm {
 /// 64 cells of the stencil box (the GPU's: a few thousand threads, one per node, leave
 /// the card mostly idle, each waiting on its 64 cells' loads or atomics in turn).
 /// Interpolated velocities differ between the two by the order of the sum (round-off);
-/// spread forces are bitwise the same (integer sums).
+/// spread forces are bitwise the same (integer sums). per_node is the default on both
+/// backends until the GPU has timed the other (`capflow bench --scene` prints both).
 enum class CouplingLayout { per_node, per_stencil_cell };
 
-inline constexpr CouplingLayout default_coupling_layout =
-    gpu_backend ? CouplingLayout::per_stencil_cell : CouplingLayout::per_node;
+inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_node;
 
 /// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells),
 /// at the positions x[node] + s k[node] (an explicit Runge-Kutta stage; x alone when k is

@@ -37,6 +37,8 @@ public:
     ForceSpreading(DeltaKind kind, const LatticeGrid& grid,
                    CouplingLayout layout = default_coupling_layout);
 
+    void set_layout(CouplingLayout layout) { m_layout = layout; }
+
     /// Sets the force field (SoA x, y, z of grid.n_cells()) to the spread of the node
     /// forces in the global slices z_first .. z_first + n_z - 1 (mod nz) that this rank
     /// holds, and to zero in the slices the last spread() wrote. The slices must hold
