@@ -4,7 +4,7 @@
 /// for_each(n, f) calls f(i) for i in [0, n): one CUDA thread per index with the
 /// CUDA backend, an OpenMP loop otherwise. reduce(n, identity, f) sums f(i) in a
 /// fixed order for a given backend and size (not the thread count), so results repeat
-/// bitwise from run to run. f is a functor or a CAPFLOW_HD lambda captured by value.
+/// bitwise from run to run. f is a functor or a CAPFLOW_LAMBDA lambda captured by value.
 
 #include "capflow/core/config.hpp"
 #include "capflow/core/device_buffer.hpp"
