@@ -9,6 +9,8 @@
 # 'pulsation_frequency = ...' (as inputs/paper/fig5_*.toml do); f* = 0 is steady.
 # CAPFLOW_SBATCH_OPTIONS is added to every sbatch (the site's partition, account, time
 # limit, ...): e.g. CAPFLOW_SBATCH_OPTIONS="--partition=gpu --time=12:00:00".
+# CAPFLOW_RUNS_PER_GPU=N packs N members into each job, side by side on its GPU (for
+# capsule scenes that leave the card idle during their coupling; default 1).
 set -euo pipefail
 template=${1:?template scene}
 dir=${2:?sweep folder}
@@ -18,6 +20,7 @@ freqs=${5:?list of f*}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$dir"
 n=0
+: > "$dir/members.txt"
 for re in $res; do
   for ca in $cas; do
     for f in $freqs; do
@@ -34,8 +37,14 @@ for re in $res; do
   done
 done
 echo "$n scenes in $dir (each checked with capflow check)"
-for name in $(cat "$dir/members.txt"); do
+per_job=${CAPFLOW_RUNS_PER_GPU:-1}
+mapfile -t members < "$dir/members.txt"
+for ((first = 0; first < ${#members[@]}; first += per_job)); do
+  pairs=()
+  for name in "${members[@]:first:per_job}"; do
+    pairs+=("$dir/$name.toml" "$dir/$name")
+  done
   # shellcheck disable=SC2086 # the options are words on purpose
-  sbatch --job-name="capflow-$name" ${CAPFLOW_SBATCH_OPTIONS:-} "$here/capflow.sbatch" \
-    "$dir/$name.toml" "$dir/$name"
+  sbatch --job-name="capflow-${members[first]}" ${CAPFLOW_SBATCH_OPTIONS:-} \
+    "$here/capflow.sbatch" "${pairs[@]}"
 done
