@@ -20,8 +20,8 @@ namespace capflow::ibm {
 /// How a coupling kernel divides its work over threads. per_node: a node's whole
 /// stencil in one loop, its weights computed once per dimension (the CPU's choice).
 /// per_stencil_cell: a group of group_lanes threads per node, each taking two of the
-/// 64 cells of the stencil box (the GPU's: a few thousand threads, one per node, leave
-/// the card mostly idle, each waiting on its 64 cells' loads or atomics in turn).
+/// 64 cells of the stencil box (meant for the GPU, where a few thousand threads, one per
+/// node, leave the card mostly idle, each waiting on its 64 cells' loads or atomics).
 /// Interpolated velocities differ between the two by the order of the sum (round-off);
 /// spread forces are bitwise the same (integer sums). per_node is the default on both
 /// backends until the GPU has timed the other (`capflow bench --scene` prints both).
