@@ -9,6 +9,12 @@
 
 namespace capflow::lbm::detail {
 
+/// Blocks per multiprocessor the fused kernel is compiled for: at most 64 registers in
+/// fp32 (half the threads of an H100 multiprocessor resident, 19 loads each in flight),
+/// 128 in fp64 (a quarter; the 19 doubles and their addresses need ~120).
+template <class Real>
+inline constexpr int stream_collide_min_blocks = sizeof(Real) == sizeof(float) ? 4 : 2;
+
 template <class Real, class Collision, class WallRule, ForceField field>
 void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
                            Index n_slices)
@@ -29,7 +35,7 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         const std::uint32_t* nodes = lattice.fluid_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
+        for_each<stream_collide_min_blocks<Real>>(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / n_fluid;
             const std::uint32_t packed = nodes[j - s * n_fluid];
@@ -40,7 +46,8 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each(n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
+    for_each<stream_collide_min_blocks<Real>>(
+        n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision>

@@ -43,21 +43,6 @@ struct LatticeView {
     WallRuleKind wall_rule = WallRuleKind::bounce_back; ///< read only by RuntimeWallRule
 };
 
-/// Index of the cell at (x + dx, y + dy, z + dz) with periodic wrap; valid for the
-/// links that are not cut (the mask guarantees the target exists).
-CAPFLOW_HD inline Index neighbour(const LatticeShape& s, Index x, Index y, Index z, int dx, int dy,
-                                  int dz)
-{
-    Index xn = x + dx, yn = y + dy, zn = z + dz;
-    xn += (xn < 0) ? s.nx : 0;
-    xn -= (xn >= s.nx) ? s.nx : 0;
-    yn += (yn < 0) ? s.ny : 0;
-    yn -= (yn >= s.ny) ? s.ny : 0;
-    zn += (zn < 0) ? s.nz : 0;
-    zn -= (zn >= s.nz) ? s.nz : 0;
-    return xn + s.nx * (yn + s.ny * zn);
-}
-
 struct BounceBackWall {
     template <class Real>
     CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>&, Index n, Index cell,
@@ -117,35 +102,53 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
 }
 
 /// Gathers the 19 pre-collision populations of a fluid cell at place p.
+///
+/// One path for every cell: each population is first read from its source cell x - c_q
+/// (a fixed offset, plus a wrap where x - c_q crosses a periodic end of the box), a cut
+/// link from the cell itself instead (a valid address, overwritten below); then only
+/// the cut links of a boundary cell take the wall rule. A warp that holds a boundary
+/// cell (on the paper's 80 x 80 cross-section most do: every row of the tube has two)
+/// so issues its 18 loads together, as a warp of bulk cells does, and diverges only for
+/// the wall rule of its few cut links.
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, Real (&g)[n_velocities])
 {
     const LatticeShape& s = v.shape;
     const Index n = v.n_cells;
-    const Index x = p.x, y = p.y, z = p.z, slice_node = p.slice_node;
-    const bool boundary = v.kind[slice_node] == 2;
+    const Index n_slice = s.n_slice();
+    // Added to x + d where it leaves the box through a periodic end: x for plates only,
+    // z always (the ghost slices of a rank are never updated, but the moments of a whole
+    // box are taken).
+    const Index x_low = s.periodic_x && p.x == 0 ? s.nx : 0;
+    const Index x_high = s.periodic_x && p.x == s.nx - 1 ? -s.nx : 0;
+    const Index z_low = p.z == 0 ? s.n_cells() : 0;
+    const Index z_high = p.z == s.nz - 1 ? -s.n_cells() : 0;
+    const auto wrap = [&](int dx, int dz) {
+        return (dx < 0 ? x_low : dx > 0 ? x_high : 0) + (dz < 0 ? z_low : dz > 0 ? z_high : 0);
+    };
+    const auto offset = [&](int q) {
+        return cx(q) + s.nx * cy(q) + n_slice * cz(q);
+    };
+    const std::uint32_t mask =
+        v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
     g[0] = f[cell];
-    if (!boundary && x > 0 && x < s.nx - 1 && y > 0 && y < s.ny - 1 && z > 0 && z < s.nz - 1) {
-        // Bulk cell away from every edge of the box: each neighbour is a fixed offset
-        // away, no wrap (the same values as below, fewer integer operations).
-        CAPFLOW_UNROLL
-        for (int q = 1; q < n_velocities; ++q)
-            g[q] = f[q * n + cell - (cx(q) + s.nx * (cy(q) + s.ny * cz(q)))];
-        return;
+    CAPFLOW_UNROLL
+    for (int q = 1; q < n_velocities; ++q) {
+        const bool cut = (mask >> q) & 1u;
+        g[q] = f[q * n + (cut ? cell : cell - offset(q) + wrap(-cx(q), -cz(q)))];
     }
-    const std::uint32_t mask = boundary ? v.link_mask[slice_node] : 0u;
-    std::int32_t link = boundary ? v.link_offset[slice_node] : 0;
+    if (mask == 0)
+        return;
+    std::int32_t link = v.link_offset[p.slice_node];
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         if ((mask >> q) & 1u) {
-            const Index forward =
-                (mask >> opposite(q)) & 1u ? cell : neighbour(s, x, y, z, cx(q), cy(q), cz(q));
+            // x + c_q: read by Bouzidi's s < 1/2 branch only where that link is not cut.
+            const Index forward = cell + offset(q) + wrap(cx(q), cz(q));
             g[q] = WallRule::incoming(f, v, n, cell, forward, mask, q, v.link_fraction[link],
                                       v.link_wall_term[link]);
             ++link;
-        } else {
-            g[q] = f[q * n + neighbour(s, x, y, z, -cx(q), -cy(q), -cz(q))];
         }
     }
 }
