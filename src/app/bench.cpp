@@ -132,12 +132,20 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     const double capsule =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
                       : 0.0;
-    // The coupling with a group of threads per node instead of one (docs/performance.md).
-    double step_by_cell = step, capsule_by_cell = capsule;
+    // The coupling in each layout, the default's being the step above (docs/performance.md).
+    using ibm::CouplingLayout;
+    double step_in[2] = {step, step}, capsule_in[2] = {capsule, capsule};
+    const auto slot = [](CouplingLayout l) {
+        return l == CouplingLayout::per_node ? 0 : 1;
+    };
+    const CouplingLayout other = ibm::default_coupling_layout == CouplingLayout::per_node
+                                     ? CouplingLayout::per_stencil_cell
+                                     : CouplingLayout::per_node;
     if (sim.capsule()) {
-        sim.capsule()->set_coupling_layout(ibm::CouplingLayout::per_stencil_cell);
-        step_by_cell = slowest(median_per_step(o, [&] { sim.advance(); }));
-        capsule_by_cell = slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }));
+        sim.capsule()->set_coupling_layout(other);
+        step_in[slot(other)] = slowest(median_per_step(o, [&] { sim.advance(); }));
+        capsule_in[slot(other)] =
+            slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }));
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
     }
     const double halo = slowest(median_per_step(o, [&] { sim.fluid().exchange_halo(); }));
@@ -153,13 +161,16 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
     fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
     if (sim.capsule()) {
-        fmt::print(shown, "{:<28} {:>12.4f}   (full step / fluid = {:.3f})\n", "capsule stages",
-                   1e3 * capsule, step / fluid);
+        fmt::print(shown, "{:<28} {:>12.4f}   (full step / fluid = {:.3f}; coupling {})\n",
+                   "capsule stages", 1e3 * capsule, step / fluid,
+                   ibm::to_string(ibm::default_coupling_layout));
         fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; coupling not overlapped)\n",
                    "full step in sequence", 1e3 * sequential, sequential / fluid);
-        fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; 32 threads per node)\n",
-                   "full step, per stencil cell", 1e3 * step_by_cell, step_by_cell / fluid);
-        fmt::print(shown, "{:<28} {:>12.4f}\n", "capsule, per stencil cell", 1e3 * capsule_by_cell);
+        fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f})\n",
+                   fmt::format("full step, {}", ibm::to_string(other)), 1e3 * step_in[slot(other)],
+                   step_in[slot(other)] / fluid);
+        fmt::print(shown, "{:<28} {:>12.4f}\n", fmt::format("capsule, {}", ibm::to_string(other)),
+                   1e3 * capsule_in[slot(other)]);
     }
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
                "halo exchange alone", 1e3 * halo, sim.fluid().halo_bytes());
@@ -188,12 +199,15 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              "\"sequential_step_s\": {:.6e}, "
                              "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
                              "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
+                             "\"coupling_layout\": \"{}\", "
+                             "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
                              "\"step_per_stencil_cell_s\": {:.6e}, "
                              "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
-                             capsule, halo, sim.fluid().halo_bytes(), mlups, step_by_cell,
-                             capsule_by_cell);
+                             capsule, halo, sim.fluid().halo_bytes(), mlups,
+                             ibm::to_string(ibm::default_coupling_layout), step_in[0],
+                             capsule_in[0], step_in[1], capsule_in[1]);
     if (baseline)
         baseline->compare({{"device", device},
                            {"scene", scene.name},

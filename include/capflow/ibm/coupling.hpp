@@ -18,16 +18,25 @@
 namespace capflow::ibm {
 
 /// How a coupling kernel divides its work over threads. per_node: a node's whole
-/// stencil in one loop, its weights computed once per dimension (the CPU's choice).
-/// per_stencil_cell: a group of group_lanes threads per node, each taking two of the
-/// 64 cells of the stencil box (meant for the GPU, where a few thousand threads, one per
-/// node, leave the card mostly idle, each waiting on its 64 cells' loads or atomics).
-/// Interpolated velocities differ between the two by the order of the sum (round-off);
-/// spread forces are bitwise the same (integer sums). per_node is the default on both
-/// backends until the GPU has timed the other (`capflow bench --scene` prints both).
+/// stencil in one loop, its weights computed once per dimension (the CPU's choice: it
+/// costs 2.3x less there). per_stencil_cell: a group of group_lanes threads per node,
+/// each taking two of the 64 cells of the stencil box (the GPU's: a few thousand
+/// threads, one per node, fill 10 of an H100's 132 multiprocessors, each thread waiting
+/// on its 64 cells' loads or atomics in turn). Interpolated velocities differ between
+/// the two by the order of the sum (round-off); spread forces are bitwise the same
+/// (integer sums). `capflow bench --scene` times both.
 enum class CouplingLayout { per_node, per_stencil_cell };
 
+#if defined(CAPFLOW_USE_CUDA)
+inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_stencil_cell;
+#else
 inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_node;
+#endif
+
+inline const char* to_string(CouplingLayout layout)
+{
+    return layout == CouplingLayout::per_node ? "per node" : "per stencil cell";
+}
 
 /// u[node] = sum over the stencil of delta * velocity (velocity: SoA x, y, z of n cells),
 /// at the positions x[node] + s k[node] (an explicit Runge-Kutta stage; x alone when k is

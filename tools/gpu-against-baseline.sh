@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# A change's outcome on the card it is measured on: the fused kernel (TRT, Bouzidi, the
+# paper's 80 x 80 x 320 lattice) and the Fig. 5 capsule step, timed with the carried
+# baseline solver (.carry/gpu-bin, `tools/carry.sh --gpu-binary` at an earlier commit)
+# and with this tree's build/gpu (tools/gpu-check.sh or tools/gpu-build-solver.sh builds
+# it), one after the other in the same call. Results in $OUT/against-baseline.txt.
+# Usage (repository root, GPU machine, .carry carried): tools/gpu-against-baseline.sh
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${OUT:-out}
+mkdir -p "$out"
+export LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
+timing=(--steps 200 --repeats 7 --warmup 50)
+work=$(mktemp -d)
+for prec in fp32 fp64; do
+  sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_$prec.toml"
+done
+log=$out/against-baseline.txt
+for build in baseline current; do
+  capflow=build/gpu/src/capflow
+  label="this tree"
+  if [[ $build == baseline ]]; then
+    capflow=.carry/gpu-bin/capflow
+    label="baseline $(cut -c1-7 .carry/gpu-bin/commit)"
+  fi
+  echo "=== $label" | tee -a "$log"
+  "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi --kernel specialised \
+    --precision both "${timing[@]}" 2>&1 | grep -E "MLUPS|fp32|fp64" | tee -a "$log"
+  for prec in fp32 fp64; do
+    "$capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" 2>&1 \
+      | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+  done
+done
+rm -rf "$work"
