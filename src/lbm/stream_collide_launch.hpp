@@ -9,11 +9,13 @@
 
 namespace capflow::lbm::detail {
 
-/// Blocks per multiprocessor the fused kernel is compiled for: at most 64 registers in
-/// fp32 (half the threads of an H100 multiprocessor resident, 19 loads each in flight),
-/// 128 in fp64 (a quarter; the 19 doubles and their addresses need ~120).
+/// Blocks per multiprocessor the fused kernel is compiled for: 3 in fp32 (at most 85
+/// registers; the TRT-Bouzidi kernels use 72-80, 24 warps resident, 19 loads each in
+/// flight; at 4 blocks ptxas spills 4-20 bytes), 2 in fp64 (at most 128; they use
+/// 119-126). A bound, so that a later change that needs more registers shows in ptxas
+/// as spills instead of silently losing a block.
 template <class Real>
-inline constexpr int stream_collide_min_blocks = sizeof(Real) == sizeof(float) ? 4 : 2;
+inline constexpr int stream_collide_min_blocks = sizeof(Real) == sizeof(float) ? 3 : 2;
 
 template <class Real, class Collision, class WallRule, ForceField field>
 void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,

@@ -96,6 +96,50 @@ TEST(Collision, ShearStressRelaxesAtOneOverTau)
     EXPECT_NEAR(stress_relaxation_factor<MrtCollision>(CollisionKind::mrt, tau), expected, 1e-12);
 }
 
+/// TRT written population by population from equilibrium_shifted and guo_source (the
+/// textbook form, Ginzburg et al. 2008 with Guo forcing): what the pair update must equal.
+void trt_by_population(double (&g)[n_velocities], double wp, double wm, double fx, double fy,
+                       double fz)
+{
+    const Moments<double> m = moments_of(g, fx, fy, fz);
+    double out[n_velocities];
+    for (int q = 0; q < n_velocities; ++q) {
+        const int p = opposite(q);
+        const double eq_q = equilibrium_shifted(q, m), eq_p = equilibrium_shifted(p, m);
+        const double s_q = guo_source(q, m, fx, fy, fz), s_p = guo_source(p, m, fx, fy, fz);
+        const double neq_sym = 0.5 * ((g[q] + g[p]) - (eq_q + eq_p));
+        const double neq_anti = 0.5 * ((g[q] - g[p]) - (eq_q - eq_p));
+        out[q] = g[q] - wp * neq_sym - wm * neq_anti + (1.0 - 0.5 * wp) * 0.5 * (s_q + s_p) +
+                 (1.0 - 0.5 * wm) * 0.5 * (s_q - s_p);
+    }
+    for (int q = 0; q < n_velocities; ++q)
+        g[q] = out[q];
+}
+
+TEST(Collision, PairUpdateEqualsThePopulationByPopulationFormulas)
+{
+    std::mt19937 rng(11);
+    for (const double tau : {0.51, 0.8, 5.0}) {
+        for (const CollisionKind kind : {CollisionKind::bgk, CollisionKind::trt}) {
+            const auto rates = make_collision_rates<double>(kind, tau, 3.0 / 16.0);
+            const double wm = kind == CollisionKind::bgk ? rates.omega : rates.omega_minus;
+            double a[n_velocities], b[n_velocities];
+            random_state(rng, a);
+            for (int q = 0; q < n_velocities; ++q)
+                b[q] = a[q];
+            const double f[3] = {3e-5, -1e-5, 4e-5};
+            if (kind == CollisionKind::bgk)
+                BgkCollision::apply(a, rates, f[0], f[1], f[2]);
+            else
+                TrtCollision::apply(a, rates, f[0], f[1], f[2]);
+            trt_by_population(b, rates.omega, wm, f[0], f[1], f[2]);
+            // The same sums in another order: values of order 0.1 agree to a few ulp.
+            for (int q = 0; q < n_velocities; ++q)
+                EXPECT_NEAR(a[q], b[q], 1e-16) << "tau " << tau << ", q " << q;
+        }
+    }
+}
+
 TEST(Collision, RuntimeChoiceMatchesSpecialised)
 {
     std::mt19937 rng(3);

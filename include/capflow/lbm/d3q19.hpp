@@ -8,6 +8,8 @@
 
 #include "capflow/core/config.hpp"
 
+#include <type_traits>
+
 namespace capflow::lbm {
 
 inline constexpr int n_velocities = 19;
@@ -36,6 +38,51 @@ CAPFLOW_HD constexpr double weight(int q)
 CAPFLOW_HD constexpr int opposite(int q)
 {
     return q == 0 ? 0 : (q % 2 == 1 ? q + 1 : q - 1);
+}
+
+/// f(std::integral_constant<int, q>{}) for q = first, ..., last - 1: a loop over
+/// velocities whose components are constants in each call on every compiler (a plain
+/// loop is unrolled and folded by nvcc, not always by the host compiler).
+template <int first, int last, class F>
+CAPFLOW_HD constexpr void for_velocities(F&& f)
+{
+    if constexpr (first < last) {
+        f(std::integral_constant<int, first>{});
+        for_velocities<first + 1, last>(f);
+    }
+}
+
+/// v with the sign of the velocity component c (+1 or -1).
+template <int c, class Real>
+CAPFLOW_HD constexpr Real with_sign(Real v)
+{
+    static_assert(c == 1 || c == -1);
+    if constexpr (c > 0)
+        return v;
+    else
+        return -v;
+}
+
+/// c_q . (x, y, z) from the nonzero components of c_q only: no multiplications by 0 or
+/// 1, which IEEE arithmetic does not let a compiler drop (0 * x is not 0 for every x).
+template <int q, class Real>
+CAPFLOW_HD constexpr Real c_dot(Real x, Real y, Real z)
+{
+    constexpr int a = cx(q), b = cy(q), c = cz(q);
+    if constexpr (a != 0 && b != 0)
+        return with_sign<a>(x) + with_sign<b>(y);
+    else if constexpr (a != 0 && c != 0)
+        return with_sign<a>(x) + with_sign<c>(z);
+    else if constexpr (b != 0 && c != 0)
+        return with_sign<b>(y) + with_sign<c>(z);
+    else if constexpr (a != 0)
+        return with_sign<a>(x);
+    else if constexpr (b != 0)
+        return with_sign<b>(y);
+    else if constexpr (c != 0)
+        return with_sign<c>(z);
+    else
+        return Real(0);
 }
 
 } // namespace capflow::lbm

@@ -29,19 +29,56 @@ struct CollisionRates {
     CollisionKind kind = CollisionKind::bgk; ///< read only by RuntimeCollision
 };
 
+/// Two-relaxation-time update of shifted populations g by pairs of opposite velocities:
+/// the pair's symmetric part relaxes at omega_plus, its antisymmetric part at
+/// omega_minus (BGK: the two equal), each with its part of the Guo source. For the pair
+/// (q, p = opposite of q), with cu = c_q.u, cf = c_q.F:
+///   equilibrium  (f_q^eq + f_p^eq)/2 - w = w [drho + rho (9/2 cu^2 - 3/2 u^2)],
+///                (f_q^eq - f_p^eq)/2 = 3 w rho cu;
+///   Guo source   (S_q + S_p)/2 = w (9 cu cf - 3 u.F),  (S_q - S_p)/2 = 3 w cf:
+/// the formulas of equilibrium.hpp split by parity, from the nonzero components of c_q
+/// only (about 240 floating-point operations a cell instead of ~780).
+template <class Real>
+CAPFLOW_HD inline Moments<Real> relax_by_pairs(Real (&g)[n_velocities], Real omega_plus,
+                                               Real omega_minus, Real fx, Real fy, Real fz)
+{
+    const PairSums<Real> p = pair_sums(g);
+    const Moments<Real> m = moments_of(p, fx, fy, fz);
+    const Real ux = m.ux, uy = m.uy, uz = m.uz, drho = m.density_deviation;
+    const Real rho = Real(1) + drho;
+    const Real u2 = ux * ux + uy * uy + uz * uz;
+    const Real uf3 = Real(3) * (ux * fx + uy * fy + uz * fz);
+    const Real sp = Real(1) - Real(0.5) * omega_plus, sm = Real(1) - Real(0.5) * omega_minus;
+    // Rest population: equilibrium w0 (drho - 3/2 rho u^2), source -3 w0 u.F.
+    const Real w0 = Real(weight(0));
+    g[0] += omega_plus * (w0 * (drho - Real(1.5) * rho * u2) - g[0]) - sp * w0 * uf3;
+    const Real base = drho - Real(1.5) * rho * u2;
+    for_velocities<0, n_pairs>([&](auto k) {
+        constexpr int pair = decltype(k)::value, q = 2 * pair + 1;
+        const Real w = Real(weight(q));
+        const Real cu = c_dot<q>(ux, uy, uz), cf = c_dot<q>(fx, fy, fz);
+        const Real eq_sym = w * (base + Real(4.5) * rho * cu * cu);
+        const Real eq_anti = Real(3) * w * rho * cu;
+        const Real src_sym = w * (Real(9) * cu * cf - uf3);
+        const Real src_anti = Real(3) * w * cf;
+        const Real half_sum = Real(0.5) * p.sum[pair];
+        const Real half_difference = Real(0.5) * p.difference[pair];
+        const Real sym = half_sum + sp * src_sym - omega_plus * (half_sum - eq_sym);
+        const Real anti =
+            half_difference + sm * src_anti - omega_minus * (half_difference - eq_anti);
+        g[q] = sym + anti;
+        g[q + 1] = sym - anti;
+    });
+    return m;
+}
+
+/// BGK, the single-rate special case of the pair update.
 struct BgkCollision {
     template <class Real>
     CAPFLOW_HD static Moments<Real> apply(Real (&g)[n_velocities], const CollisionRates<Real>& r,
                                           Real fx, Real fy, Real fz)
     {
-        const Moments<Real> m = moments_of(g, fx, fy, fz);
-        const Real omega = r.omega;
-        const Real source_factor = Real(1) - Real(0.5) * omega;
-        CAPFLOW_UNROLL
-        for (int q = 0; q < n_velocities; ++q)
-            g[q] += omega * (equilibrium_shifted(q, m) - g[q]) +
-                    source_factor * guo_source(q, m, fx, fy, fz);
-        return m;
+        return relax_by_pairs(g, r.omega, r.omega, fx, fy, fz);
     }
 };
 
@@ -50,24 +87,7 @@ struct TrtCollision {
     CAPFLOW_HD static Moments<Real> apply(Real (&g)[n_velocities], const CollisionRates<Real>& r,
                                           Real fx, Real fy, Real fz)
     {
-        const Moments<Real> m = moments_of(g, fx, fy, fz);
-        const Real wp = r.omega, wm = r.omega_minus;
-        const Real sp = Real(1) - Real(0.5) * wp, sm = Real(1) - Real(0.5) * wm;
-        g[0] += wp * (equilibrium_shifted(0, m) - g[0]) + sp * guo_source(0, m, fx, fy, fz);
-        CAPFLOW_UNROLL
-        for (int q = 1; q < n_velocities; q += 2) {
-            const int p = q + 1; // opposite of q
-            const Real eq_q = equilibrium_shifted(q, m), eq_p = equilibrium_shifted(p, m);
-            const Real s_q = guo_source(q, m, fx, fy, fz), s_p = guo_source(p, m, fx, fy, fz);
-            const Real neq_sym = Real(0.5) * ((g[q] + g[p]) - (eq_q + eq_p));
-            const Real neq_anti = Real(0.5) * ((g[q] - g[p]) - (eq_q - eq_p));
-            const Real src_sym = Real(0.5) * (s_q + s_p), src_anti = Real(0.5) * (s_q - s_p);
-            const Real d_sym = -wp * neq_sym + sp * src_sym;
-            const Real d_anti = -wm * neq_anti + sm * src_anti;
-            g[q] += d_sym + d_anti;
-            g[p] += d_sym - d_anti;
-        }
-        return m;
+        return relax_by_pairs(g, r.omega, r.omega_minus, fx, fy, fz);
     }
 };
 

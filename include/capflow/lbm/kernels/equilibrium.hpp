@@ -22,21 +22,53 @@ struct Moments {
     Real ux, uy, uz;        ///< velocity including the half-force correction
 };
 
+/// Number of pairs of opposite velocities: (q, q + 1) for q = 2k + 1, k < n_pairs.
+inline constexpr int n_pairs = (n_velocities - 1) / 2;
+
+/// A cell's populations by pairs of opposite velocities, with the density deviation and
+/// momentum summed from them: g_q + g_(q+1) and g_q - g_(q+1) are what TRT relaxes, and
+/// c_q (g_q - g_(q+1)) is the pair's momentum (9 differences instead of 57 products).
+template <class Real>
+struct PairSums {
+    Real sum[n_pairs], difference[n_pairs];
+    Real drho, jx, jy, jz;
+};
+
+template <class Real>
+CAPFLOW_HD inline PairSums<Real> pair_sums(const Real (&g)[n_velocities])
+{
+    PairSums<Real> p;
+    p.drho = g[0];
+    p.jx = p.jy = p.jz = Real(0);
+    for_velocities<0, n_pairs>([&](auto k) {
+        constexpr int pair = decltype(k)::value, q = 2 * pair + 1;
+        p.sum[pair] = g[q] + g[q + 1];
+        p.difference[pair] = g[q] - g[q + 1];
+        p.drho += p.sum[pair];
+        if constexpr (cx(q) != 0)
+            p.jx += with_sign<cx(q)>(p.difference[pair]);
+        if constexpr (cy(q) != 0)
+            p.jy += with_sign<cy(q)>(p.difference[pair]);
+        if constexpr (cz(q) != 0)
+            p.jz += with_sign<cz(q)>(p.difference[pair]);
+    });
+    return p;
+}
+
+/// Density deviation and velocity (with the half-force correction) from the pair sums.
+template <class Real>
+CAPFLOW_HD inline Moments<Real> moments_of(const PairSums<Real>& p, Real fx, Real fy, Real fz)
+{
+    const Real inverse_rho = Real(1) / (Real(1) + p.drho);
+    return {p.drho, (p.jx + Real(0.5) * fx) * inverse_rho, (p.jy + Real(0.5) * fy) * inverse_rho,
+            (p.jz + Real(0.5) * fz) * inverse_rho};
+}
+
 /// Density and velocity of shifted populations g with force density (fx, fy, fz).
 template <class Real>
 CAPFLOW_HD inline Moments<Real> moments_of(const Real (&g)[n_velocities], Real fx, Real fy, Real fz)
 {
-    Real drho = 0, jx = 0, jy = 0, jz = 0;
-    CAPFLOW_UNROLL
-    for (int q = 0; q < n_velocities; ++q) {
-        drho += g[q];
-        jx += Real(cx(q)) * g[q];
-        jy += Real(cy(q)) * g[q];
-        jz += Real(cz(q)) * g[q];
-    }
-    const Real inverse_rho = Real(1) / (Real(1) + drho);
-    return {drho, (jx + Real(0.5) * fx) * inverse_rho, (jy + Real(0.5) * fy) * inverse_rho,
-            (jz + Real(0.5) * fz) * inverse_rho};
+    return moments_of(pair_sums(g), fx, fy, fz);
 }
 
 /// Shifted equilibrium f_q^eq - w_q.

@@ -116,27 +116,33 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
 {
     const LatticeShape& s = v.shape;
     const Index n = v.n_cells;
-    const Index n_slice = s.n_slice();
+    // Cell indices in 32 bits (a rank's lattice holds fewer than 2^32 cells: Lattice
+    // checks), added modulo 2^32: a source index is in range once its wrap is added, and
+    // a 32-bit index into the population's array is one multiply-add on the GPU.
+    using Cell32 = std::uint32_t;
+    const auto nx = static_cast<Cell32>(s.nx), n_slice = static_cast<Cell32>(s.n_slice());
+    const auto n_box = static_cast<Cell32>(s.n_cells()), here = static_cast<Cell32>(cell);
     // Added to x + d where it leaves the box through a periodic end: x for plates only,
     // z always (the ghost slices of a rank are never updated, but the moments of a whole
     // box are taken).
-    const Index x_low = s.periodic_x && p.x == 0 ? s.nx : 0;
-    const Index x_high = s.periodic_x && p.x == s.nx - 1 ? -s.nx : 0;
-    const Index z_low = p.z == 0 ? s.n_cells() : 0;
-    const Index z_high = p.z == s.nz - 1 ? -s.n_cells() : 0;
+    const Cell32 x_low = s.periodic_x && p.x == 0 ? nx : 0;
+    const Cell32 x_high = s.periodic_x && p.x == s.nx - 1 ? Cell32(0) - nx : 0;
+    const Cell32 z_low = p.z == 0 ? n_box : 0;
+    const Cell32 z_high = p.z == s.nz - 1 ? Cell32(0) - n_box : 0;
     const auto wrap = [&](int dx, int dz) {
         return (dx < 0 ? x_low : dx > 0 ? x_high : 0) + (dz < 0 ? z_low : dz > 0 ? z_high : 0);
     };
-    const auto offset = [&](int q) {
-        return cx(q) + s.nx * cy(q) + n_slice * cz(q);
+    // x + d for d = (dx, dy, dz) of unit components, wrapped.
+    const auto shifted = [&](int dx, int dy, int dz) {
+        return here + Cell32(dx) + nx * Cell32(dy) + n_slice * Cell32(dz) + wrap(dx, dz);
     };
     const std::uint32_t mask =
         v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
-    g[0] = f[cell];
+    g[0] = f[here];
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = f[q * n + (cut ? cell : cell - offset(q) + wrap(-cx(q), -cz(q)))];
+        g[q] = (f + q * n)[cut ? here : shifted(-cx(q), -cy(q), -cz(q))];
     }
     if (mask == 0)
         return;
@@ -145,7 +151,7 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     for (int q = 1; q < n_velocities; ++q) {
         if ((mask >> q) & 1u) {
             // x + c_q: read by Bouzidi's s < 1/2 branch only where that link is not cut.
-            const Index forward = cell + offset(q) + wrap(cx(q), cz(q));
+            const Index forward = shifted(cx(q), cy(q), cz(q));
             g[q] = WallRule::incoming(f, v, n, cell, forward, mask, q, v.link_fraction[link],
                                       v.link_wall_term[link]);
             ++link;

@@ -46,9 +46,10 @@ struct StreamCollideCell {
         }
         Collision::apply(g, rates, gx, gy, gz);
         const Index n = lattice.n_cells;
+        const auto here = static_cast<std::uint32_t>(cell); // as in pull()
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
-            f_out[q * n + cell] = g[q];
+            (f_out + q * n)[here] = g[q];
     }
 };
 
