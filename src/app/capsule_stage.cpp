@@ -4,6 +4,7 @@
 #include "capflow/core/error.hpp"
 #include "capflow/core/launch.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,13 +13,18 @@ namespace capflow::app {
 namespace {
 
 /// What the end of a step reduces over the nodes, in one pass: the spreading's bound
-/// B = sum |F|_1 and the range of z (the next step's reach). A monoid under + for reduce.
+/// B = sum |F|_1 and the nodes' bounding box (the next step's reach). A monoid under +
+/// for reduce.
 struct NodeSummary {
-    double force_bound, z_low, z_high;
+    double force_bound;
+    Vec3 low, high;
     CAPFLOW_HD NodeSummary operator+(const NodeSummary& o) const
     {
-        return {force_bound + o.force_bound, z_low < o.z_low ? z_low : o.z_low,
-                z_high > o.z_high ? z_high : o.z_high};
+        return {force_bound + o.force_bound,
+                {low.x < o.low.x ? low.x : o.low.x, low.y < o.low.y ? low.y : o.low.y,
+                 low.z < o.low.z ? low.z : o.low.z},
+                {high.x > o.high.x ? high.x : o.high.x, high.y > o.high.y ? high.y : o.high.y,
+                 high.z > o.high.z ? high.z : o.high.z}};
     }
 };
 
@@ -42,8 +48,30 @@ constexpr double infinity = std::numeric_limits<double>::infinity();
 /// The slices [first, first + count) that hold every node z of s, padded by `pad` cells.
 void padded_slices(const NodeSummary& s, double pad, int& first, int& count)
 {
-    first = static_cast<int>(std::floor(s.z_low - pad));
-    count = static_cast<int>(std::ceil(s.z_high + pad)) - first + 1;
+    first = static_cast<int>(std::floor(s.low.z - pad));
+    count = static_cast<int>(std::ceil(s.high.z + pad)) - first + 1;
+}
+
+/// The cells [low - pad, high + pad] of one direction of the cross-section, within the
+/// box [0, n) (cells beyond it are solid and never in a stencil); all n where periodic.
+void padded_range(double low, double high, double pad, int n, bool periodic, int& first, int& count)
+{
+    first = 0;
+    count = n;
+    if (periodic || !std::isfinite(low) || !std::isfinite(high))
+        return;
+    first = std::max(0, static_cast<int>(std::floor(low - pad)));
+    const int last = std::min(n - 1, static_cast<int>(std::ceil(high + pad)));
+    count = std::max(0, last - first + 1);
+}
+
+/// The part of the cross-section that holds every node's stencil, padded by `pad`.
+SliceRect padded_rect(const NodeSummary& s, double pad, const geometry::Channel& channel)
+{
+    SliceRect r;
+    padded_range(s.low.x, s.high.x, pad, channel.nx, channel.periodic_x(), r.x_first, r.n_x);
+    padded_range(s.low.y, s.high.y, pad, channel.ny, false, r.y_first, r.n_y);
+    return r;
 }
 
 } // namespace
@@ -61,8 +89,9 @@ namespace {
 /// bound on the device, the next prepare() its z range on the host.
 void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
 {
-    summary.sum.start(n, NodeSummary{0.0, infinity, -infinity}, [=] CAPFLOW_LAMBDA(Index i) {
-        return NodeSummary{ibm::force_bound_term(f[i]), x[i].z, x[i].z};
+    const Vec3 empty_low{infinity, infinity, infinity}, empty_high{-infinity, -infinity, -infinity};
+    summary.sum.start(n, NodeSummary{0.0, empty_low, empty_high}, [=] CAPFLOW_LAMBDA(Index i) {
+        return NodeSummary{ibm::force_bound_term(f[i]), x[i], x[i]};
     });
 }
 
@@ -176,8 +205,10 @@ void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
     // interpolation, the clearing and the spreading. It was reduced at the end of the
     // last step (or at setup): the host waits here only for that, while the fluid step
     // queued behind it runs.
-    padded_slices(m_summary->sum.value(), ibm::delta_half_width(m_delta) + 1.0, m_reach_first,
-                  m_reach_count);
+    const NodeSummary& reach = m_summary->sum.value();
+    const double pad = ibm::delta_half_width(m_delta) + 1.0;
+    padded_slices(reach, pad, m_reach_first, m_reach_count);
+    m_reach_rect = padded_rect(reach, pad, m_channel);
     fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
 
@@ -185,7 +216,7 @@ template <class Real>
 void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
 {
     const Index n = m_membrane.n_nodes();
-    fluid.velocity_in_slices(m_reach_first, m_reach_count, m_velocity.data());
+    fluid.velocity_in_slices(m_reach_first, m_reach_count, m_reach_rect, m_velocity.data());
 
     Vec3* x = m_x.data();
     Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
@@ -228,8 +259,8 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
         broadcast_from(owner_rank);
 
     start_summary(*m_summary, x, m_force.data(), n);
-    m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, fluid.force_field(),
-                       force_bound(*m_summary));
+    m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
+                       fluid.force_field(), force_bound(*m_summary));
 }
 
 template <class Real>
@@ -246,10 +277,11 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
     // The range of the restored nodes, for this spreading and the next advance().
     start_summary(*m_summary, m_x.data(), m_force.data(), n);
-    padded_slices(m_summary->sum.value(), ibm::delta_half_width(m_delta), m_reach_first,
-                  m_reach_count);
-    m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, field,
-                       force_bound(*m_summary));
+    const NodeSummary& reach = m_summary->sum.value();
+    padded_slices(reach, ibm::delta_half_width(m_delta), m_reach_first, m_reach_count);
+    m_reach_rect = padded_rect(reach, ibm::delta_half_width(m_delta), m_channel);
+    m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
+                       field, force_bound(*m_summary));
     fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
 

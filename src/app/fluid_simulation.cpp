@@ -264,7 +264,8 @@ std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
 }
 
 template <class Real>
-void FluidSimulation<Real>::velocity_in_slices(int z_first, int n_z, Real* velocity) const
+void FluidSimulation<Real>::velocity_in_slices(int z_first, int n_z, const SliceRect& rect,
+                                               Real* velocity) const
 {
     const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
     // The part of the global range this rank holds, as runs of contiguous local slices.
@@ -283,13 +284,13 @@ void FluidSimulation<Real>::velocity_in_slices(int z_first, int n_z, Real* veloc
         }
         if (run_count > 0)
             lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, run_first, run_count,
-                                         velocity);
+                                         rect, velocity);
         run_first = held ? k + 1 : -1;
         run_count = held ? 1 : 0;
     }
     if (run_count > 0)
         lbm::compute_velocity_slices(m_lattice, m_inputs.wall_rule, force, run_first, run_count,
-                                     velocity);
+                                     rect, velocity);
 }
 
 template <class Real>

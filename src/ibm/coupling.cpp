@@ -92,7 +92,7 @@ void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real
 }
 
 template <class Real>
-void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
+void clear_region(const LatticeGrid& grid, int z_first, int n_z, const SliceRect& rect, Real* field)
 {
     const Index n_slice = static_cast<Index>(grid.nx) * grid.ny;
     const Index n = grid.n_cells();
@@ -100,13 +100,23 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
         z_first = 0;
         n_z = grid.nz;
     }
-    for_each(n_slice * n_z, [=] CAPFLOW_LAMBDA(Index i) {
-        const int k = grid.local_slice(z_first + static_cast<int>(i / n_slice));
+    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
+    const int nx = grid.nx;
+    for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
+        const auto j = static_cast<std::uint32_t>(i);
+        const std::uint32_t s = j / n_rect;
+        const int k = grid.local_slice(z_first + static_cast<int>(s));
         if (k < 0)
             return;
-        const Index cell = static_cast<Index>(k) * n_slice + i % n_slice;
+        const Index cell = static_cast<Index>(k) * n_slice + rect.slice_node(j - s * n_rect, nx);
         field[cell] = field[n + cell] = field[2 * n + cell] = Real(0);
     });
+}
+
+template <class Real>
+void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
+{
+    clear_region(grid, z_first, n_z, SliceRect::whole(grid.nx, grid.ny), field);
 }
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
@@ -116,6 +126,7 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
     template void interpolate_and_advance<Real>(DeltaKind, const LatticeGrid&, const Real*, Vec3*, \
                                                 Vec3*, Index, const Vec3*, const Vec3*,            \
                                                 const Vec3*, CouplingLayout);                      \
+    template void clear_region<Real>(const LatticeGrid&, int, int, const SliceRect&, Real*);       \
     template void clear_slices<Real>(const LatticeGrid&, int, int, Real*);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)

@@ -26,26 +26,31 @@ CAPFLOW_HD inline unsigned long long to_fixed(double value, double scale)
 }
 
 /// Adds one stencil cell's share of a node's force to the fixed-point sums of the
-/// slices z_first .. z_first + n_z - 1 (modulo nz).
+/// cells of `rect` in the slices z_first .. z_first + n_z - 1 (modulo nz).
 struct SpreadInto {
     unsigned long long* sums;
     unsigned long long* lost;
     LatticeGrid g;
+    SliceRect rect;
     Index n_slice, n_box;
     int z_first, n_z;
 
     CAPFLOW_HD void operator()(Index cell, double w, const Vec3& f, double scale) const
     {
         // The cell's place in the slices spread into.
-        const int global = static_cast<int>(cell / n_slice) - g.ghost + g.z_begin;
+        const auto c = static_cast<std::uint32_t>(cell), ns = static_cast<std::uint32_t>(n_slice);
+        const std::uint32_t local = c / ns, node = c - local * ns;
+        const auto nx = static_cast<std::uint32_t>(g.nx);
+        const std::uint32_t y = node / nx, x = node - y * nx;
+        const int global = static_cast<int>(local) - g.ghost + g.z_begin;
         const int slot = wrap(global - z_first, g.nz);
-        if (slot >= n_z) {
-            // A node that moved beyond the slices (more than the padding in a step):
+        if (slot >= n_z || !rect.contains(static_cast<int>(x), static_cast<int>(y))) {
+            // A node that moved beyond the region (more than the padding in a step):
             // counted, not written outside the sums.
             atomic_add(lost, 1ULL);
             return;
         }
-        const Index box = static_cast<Index>(slot) * n_slice + cell % n_slice;
+        const Index box = static_cast<Index>(slot) * n_slice + node;
         atomic_add(sums + box, to_fixed(w * f.x, scale));
         atomic_add(sums + n_box + box, to_fixed(w * f.y, scale));
         atomic_add(sums + 2 * n_box + box, to_fixed(w * f.z, scale));
@@ -63,7 +68,8 @@ ForceSpreading<Real>::ForceSpreading(DeltaKind kind, const LatticeGrid& grid, Co
 
 template <class Real>
 void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first,
-                                  int n_z, Real* force_field, const double* bound)
+                                  int n_z, const SliceRect& rect, Real* force_field,
+                                  const double* bound)
 {
     const LatticeGrid g = m_grid;
     if (n_z > g.nz) {
@@ -76,14 +82,16 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
         m_sums = DeviceBuffer<unsigned long long>(static_cast<std::size_t>(3 * n_box));
         fill(m_sums.data(), static_cast<Index>(m_sums.size()), 0ULL);
     }
-    // The conversion below writes every slice of this spread, so the last spread's
-    // slices need clearing only where they differ (most steps they do not: the range
-    // moves by a slice every few steps).
-    const bool same_slices = m_last_count == n_z && wrap(m_last_first - z_first, g.nz) == 0;
-    if (m_last_count > 0 && !same_slices)
-        clear_slices(g, m_last_first, m_last_count, force_field);
+    // The conversion below writes every cell of this spread's region, so the last
+    // spread's region needs clearing only where they differ (most steps they do not: the
+    // region moves by a cell every few steps).
+    const bool same_region =
+        m_last_count == n_z && wrap(m_last_first - z_first, g.nz) == 0 && m_last_rect == rect;
+    if (m_last_count > 0 && !same_region)
+        clear_region(g, m_last_first, m_last_count, m_last_rect, force_field);
     m_last_first = z_first;
     m_last_count = n_z;
+    m_last_rect = rect;
 
     if (!bound) {
         reduce_into(
@@ -94,7 +102,7 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
     unsigned long long* sums = m_sums.data();
     unsigned long long* lost = m_lost.data();
     const DeltaKind kind = m_kind;
-    const SpreadInto add{sums, lost, g, n_slice, n_box, z_first, n_z};
+    const SpreadInto add{sums, lost, g, rect, n_slice, n_box, z_first, n_z};
     if (m_layout == CouplingLayout::per_node) {
         for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
             const double scale = fixed_point_scale(*bound);
@@ -111,13 +119,20 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
                 add(cell, w, force[node], fixed_point_scale(*bound));
         });
     }
-    // Back to the field's precision; the sums are left zero for the next spread.
+    // Back to the field's precision over the region; the sums are left zero for the next
+    // spread.
     const Index n = g.n_cells();
-    for_each(n_box, [=] CAPFLOW_LAMBDA(Index box) {
-        const int k = g.local_slice(z_first + static_cast<int>(box / n_slice));
+    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
+    const int nx = g.nx;
+    for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
+        const auto j = static_cast<std::uint32_t>(i);
+        const std::uint32_t s = j / n_rect;
+        const int k = g.local_slice(z_first + static_cast<int>(s));
         if (k < 0)
             return;
-        const Index cell = static_cast<Index>(k) * n_slice + box % n_slice;
+        const Index node = rect.slice_node(j - s * n_rect, nx);
+        const Index box = static_cast<Index>(s) * n_slice + node;
+        const Index cell = static_cast<Index>(k) * n_slice + node;
         const double b = *bound;
         // A blown-up force (B not finite) reaches the fluid as NaN, where it is watched.
         const double unit = std::isfinite(b) ? 1.0 / fixed_point_scale(b)

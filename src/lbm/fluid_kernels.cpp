@@ -84,24 +84,29 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
 
 template <class Real>
 void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
-                             const Real* body_force, int z_first, int n_z, Real* velocity)
+                             const Real* body_force, int z_first, int n_z, const SliceRect& rect,
+                             Real* velocity)
 {
     const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(wall);
     const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
     const Index n_slice = v.shape.n_slice();
-    const auto nz = static_cast<int>(v.shape.nz);
+    const auto nz = static_cast<int>(v.shape.nz), nx = static_cast<int>(v.shape.nx);
     if (n_z > nz) {
         z_first = 0;
         n_z = nz;
     }
-    for_each(n_slice * n_z, [=] CAPFLOW_LAMBDA(Index i) {
+    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
+    for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
         const Index n = v.n_cells;
-        int k = (z_first + static_cast<int>(i / n_slice)) % nz;
+        // 32-bit divisions (a rank holds fewer than 2^32 cells).
+        const auto j = static_cast<std::uint32_t>(i);
+        const std::uint32_t s = j / n_rect;
+        int k = (z_first + static_cast<int>(s)) % nz;
         if (k < 0)
             k += nz;
-        const Index slice_node = i % n_slice;
+        const Index slice_node = rect.slice_node(j - s * n_rect, nx);
         const Index cell = static_cast<Index>(k) * n_slice + slice_node;
         if (v.kind[slice_node] == 0) {
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
@@ -172,7 +177,7 @@ void shift_density(Lattice<Real>& lattice, double delta)
     template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
                                         Real*);                                                    \
     template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,   \
-                                                int, int, Real*);                                  \
+                                                int, int, const SliceRect&, Real*);                \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
     template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index,        \

@@ -17,6 +17,7 @@ namespace {
 
 const LatticeGrid grid{20, 18, 16, false};
 const Index n_cells = 20 * 18 * 16;
+const SliceRect whole = SliceRect::whole(grid.nx, grid.ny);
 
 struct Nodes {
     std::vector<Vec3> x, f;
@@ -45,7 +46,7 @@ TEST_P(Coupling, SpreadingConservesForceAndTorque)
     DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
     DeviceBuffer<double> field(std::vector<double>(3 * n_cells, 0.0));
     ForceSpreading<double>(GetParam(), grid)
-        .spread(x.data(), f.data(), 200, 0, grid.nz, field.data());
+        .spread(x.data(), f.data(), 200, 0, grid.nz, whole, field.data());
     const std::vector<double> h = field.to_host();
     Vec3 total, torque, total_nodes, torque_nodes;
     for (Index c = 0; c < n_cells; ++c) {
@@ -89,7 +90,7 @@ TEST_P(Coupling, InterpolationIsExactForLinearFieldsAndAdjointToSpreading)
     }
     DeviceBuffer<double> spread(std::vector<double>(3 * n_cells, 0.0));
     ForceSpreading<double>(GetParam(), grid)
-        .spread(x.data(), f.data(), 50, 0, grid.nz, spread.data());
+        .spread(x.data(), f.data(), 50, 0, grid.nz, whole, spread.data());
     const std::vector<double> s = spread.to_host();
     double field_power = 0.0;
     for (Index i = 0; i < 3 * n_cells; ++i)
@@ -110,7 +111,8 @@ std::vector<Real> spread_in_order(DeltaKind kind, const Nodes& nodes, const std:
     DeviceBuffer<Vec3> x(ordered.x), f(ordered.f);
     DeviceBuffer<Real> field(std::vector<Real>(3 * n_cells, Real(0)));
     ForceSpreading<Real>(kind, grid)
-        .spread(x.data(), f.data(), static_cast<Index>(order.size()), z_first, n_z, field.data());
+        .spread(x.data(), f.data(), static_cast<Index>(order.size()), z_first, n_z, whole,
+                field.data());
     return field.to_host();
 }
 
@@ -175,8 +177,8 @@ TEST_P(Coupling, ThreadPerStencilCellGivesTheThreadPerNodeResults)
         DeviceBuffer<double> a(std::vector<double>(3 * n_cells, 0.0)), b(a.to_host());
         ForceSpreading<double> by_node(GetParam(), grid, CouplingLayout::per_node),
             by_cell(GetParam(), grid, CouplingLayout::per_stencil_cell);
-        by_node.spread(x.data(), f.data(), n, z_first, n_z, a.data());
-        by_cell.spread(x.data(), f.data(), n, z_first, n_z, b.data());
+        by_node.spread(x.data(), f.data(), n, z_first, n_z, whole, a.data());
+        by_cell.spread(x.data(), f.data(), n, z_first, n_z, whole, b.data());
         EXPECT_EQ(a.to_host(), b.to_host()) << "slices " << z_first << " + " << n_z;
         EXPECT_EQ(by_node.lost_contributions(), by_cell.lost_contributions());
         if (n_z < grid.nz) {
@@ -223,7 +225,7 @@ TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSprea
     DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
     DeviceBuffer<float> field(std::vector<float>(3 * n_cells, 0.0f));
     ForceSpreading<float> spreading(DeltaKind::peskin4, grid);
-    spreading.spread(x.data(), f.data(), 20, -6, 12, field.data());
+    spreading.spread(x.data(), f.data(), 20, -6, 12, whole, field.data());
     const Index n_slice = grid.nx * grid.ny;
     const auto slice_force = [&](const std::vector<float>& h, Index k) {
         double sum = 0.0;
@@ -237,7 +239,7 @@ TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSprea
     for (Vec3& p : nodes.x)
         p.z += 8.0;
     x.copy_from_host(nodes.x);
-    spreading.spread(x.data(), f.data(), 20, 2, 12, field.data());
+    spreading.spread(x.data(), f.data(), 20, 2, 12, whole, field.data());
     h = field.to_host();
     for (const Index k : {14, 15, 0, 1})
         EXPECT_EQ(slice_force(h, k), 0.0) << "slice " << k;
@@ -247,10 +249,10 @@ TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSprea
     for (Vec3& p : nodes.x)
         p.z += 0.5;
     x.copy_from_host(nodes.x);
-    spreading.spread(x.data(), f.data(), 20, 2, 12, field.data());
+    spreading.spread(x.data(), f.data(), 20, 2, 12, whole, field.data());
     DeviceBuffer<float> fresh(std::vector<float>(3 * n_cells, 0.0f));
     ForceSpreading<float>(DeltaKind::peskin4, grid)
-        .spread(x.data(), f.data(), 20, 2, 12, fresh.data());
+        .spread(x.data(), f.data(), 20, 2, 12, whole, fresh.data());
     EXPECT_EQ(field.to_host(), fresh.to_host());
 }
 
@@ -269,14 +271,82 @@ TEST(CouplingSlices, StencilCellsBeyondTheSlicesAddNothingAndAreCounted)
     DeviceBuffer<Vec3> x(positions), f(forces);
     DeviceBuffer<double> field(std::vector<double>(3 * n_cells, 0.0));
     ForceSpreading<double> spreading(DeltaKind::peskin4, grid);
-    spreading.spread(x.data(), f.data(), 1, 2, 6, field.data());
+    spreading.spread(x.data(), f.data(), 1, 2, 6, whole, field.data());
     EXPECT_EQ(spreading.lost_contributions(), 64u);
     for (const double value : field.to_host())
         ASSERT_EQ(value, 0.0);
-    spreading.spread(x.data() + 1, f.data() + 1, 3, 2, 6, field.data());
+    spreading.spread(x.data() + 1, f.data() + 1, 3, 2, 6, whole, field.data());
     EXPECT_EQ(spreading.lost_contributions(), 64u);
     for (const double value : field.to_host())
         ASSERT_EQ(value, 0.0);
+}
+
+TEST(CouplingSlices, SpreadingIntoARectangleIsTheSpreadOfTheSlicesThere)
+{
+    // The random nodes (x in [4, 15), y in [4, 13)) have Peskin stencils in x 3 .. 17,
+    // y 3 .. 15: spread into the rectangle x 2 .. 18, y 2 .. 16 of the slices, the field
+    // must be the whole slices' spread bitwise (zero outside the rectangle either way).
+    Nodes nodes = random_nodes(60);
+    DeviceBuffer<Vec3> x(nodes.x), f(nodes.f);
+    const SliceRect rect{2, 17, 2, 15};
+    DeviceBuffer<double> in_rect(std::vector<double>(3 * n_cells, 0.0));
+    DeviceBuffer<double> in_slices(std::vector<double>(3 * n_cells, 0.0));
+    ForceSpreading<double> spreading(DeltaKind::peskin4, grid);
+    spreading.spread(x.data(), f.data(), 60, 1, 14, rect, in_rect.data());
+    ForceSpreading<double>(DeltaKind::peskin4, grid)
+        .spread(x.data(), f.data(), 60, 1, 14, whole, in_slices.data());
+    EXPECT_EQ(in_rect.to_host(), in_slices.to_host());
+    EXPECT_EQ(spreading.lost_contributions(), 0u);
+    // Moved by +1.5 in x into the rectangle x 3 .. 19: the cells of x = 2 (the last
+    // rectangle's only) must be cleared, and the field be that of a fresh spread.
+    for (Vec3& p : nodes.x)
+        p.x += 1.5;
+    x.copy_from_host(nodes.x);
+    spreading.spread(x.data(), f.data(), 60, 1, 14, SliceRect{3, 17, 2, 15}, in_rect.data());
+    DeviceBuffer<double> fresh(std::vector<double>(3 * n_cells, 0.0));
+    ForceSpreading<double>(DeltaKind::peskin4, grid)
+        .spread(x.data(), f.data(), 60, 1, 14, whole, fresh.data());
+    EXPECT_EQ(in_rect.to_host(), fresh.to_host());
+    EXPECT_EQ(spreading.lost_contributions(), 0u);
+}
+
+TEST(CouplingSlices, StencilCellsBeyondTheRectangleAddNothingAndAreCounted)
+{
+    // A node at (9.2, 8.7, 5.3) has its stencil in x 8 .. 11, y 7 .. 10; the rectangle
+    // x 0 .. 9 holds two of its four columns: 32 cells spread, 32 counted, and nothing
+    // written beyond x = 9.
+    const std::vector<Vec3> positions{{9.2, 8.7, 5.3}};
+    const std::vector<Vec3> forces{{1.0, -2.0, 0.5}};
+    DeviceBuffer<Vec3> x(positions), f(forces);
+    DeviceBuffer<double> field(std::vector<double>(3 * n_cells, 0.0));
+    ForceSpreading<double> spreading(DeltaKind::peskin4, grid);
+    spreading.spread(x.data(), f.data(), 1, 0, grid.nz, SliceRect{0, 10, 0, grid.ny}, field.data());
+    EXPECT_EQ(spreading.lost_contributions(), 32u);
+    const std::vector<double> h = field.to_host();
+    int written = 0;
+    for (Index c = 0; c < n_cells; ++c) {
+        if (h[c] == 0.0)
+            continue;
+        ++written;
+        EXPECT_LT(c % grid.nx, 10) << "cell " << c;
+    }
+    EXPECT_EQ(written, 32);
+}
+
+TEST(CouplingSlices, ClearingARegionClearsItsCellsOnly)
+{
+    DeviceBuffer<float> field(std::vector<float>(3 * n_cells, 1.0f));
+    const SliceRect rect{3, 5, 10, 4};             // x 3 .. 7, y 10 .. 13
+    clear_region(grid, 15, 2, rect, field.data()); // slices 15, 0
+    const std::vector<float> h = field.to_host();
+    const Index n_slice = grid.nx * grid.ny;
+    for (Index c = 0; c < n_cells; ++c) {
+        const Index k = c / n_slice;
+        const int xc = static_cast<int>(c % grid.nx), yc = static_cast<int>(c / grid.nx % grid.ny);
+        const bool cleared = (k == 15 || k == 0) && rect.contains(xc, yc);
+        for (int d = 0; d < 3; ++d)
+            ASSERT_EQ(h[d * n_cells + c], cleared ? 0.0f : 1.0f) << "cell " << c;
+    }
 }
 
 TEST(CouplingSlices, ClearWrapsThroughThePeriodicEnd)

@@ -30,8 +30,8 @@ struct CapsuleSample {
     double volume_error = 0.0, area_error = 0.0; ///< relative to the reference shape
 };
 
-/// The nodes' z range and force bound, reduced at the end of a step (the range is read
-/// at the next; defined where the backend is known).
+/// The nodes' bounding box and force bound, reduced at the end of a step (the box is
+/// read at the next; defined where the backend is known).
 struct PendingNodeSummary;
 
 template <class Real>
@@ -105,6 +105,7 @@ private:
     DeviceBuffer<Vec3> m_x, m_force, m_k[4];
     DeviceBuffer<Real> m_velocity;            ///< 3 n_cells, valid only in the slab being used
     int m_reach_first = 0, m_reach_count = 0; ///< this step's slices (prepare)
+    SliceRect m_reach_rect;                   ///< and the part of them the stencils reach
     std::unique_ptr<PendingNodeSummary> m_summary;
     std::vector<std::string> m_stages;
 };

@@ -103,10 +103,10 @@ public:
     /// are refilled by a halo exchange.
     void restore(const std::vector<Real>& slab, long step, double target_mass);
     double target_mass() const { return m_target_mass; }
-    /// u of the cells in global slices z_first .. z_first + n_z - 1 (mod nz) that this
-    /// rank holds, into a backend array of 3 local cells (ghosts included) in the local
-    /// layout (the immersed boundary's interpolation source).
-    void velocity_in_slices(int z_first, int n_z, Real* velocity) const;
+    /// u of the cells of `rect` in global slices z_first .. z_first + n_z - 1 (mod nz)
+    /// that this rank holds, into a backend array of 3 local cells (ghosts included) in
+    /// the local layout (the immersed boundary's interpolation source).
+    void velocity_in_slices(int z_first, int n_z, const SliceRect& rect, Real* velocity) const;
     /// Which threads the fused step launches (bench compares them; the results are the
     /// same bitwise).
     void set_cell_launch(lbm::CellLaunch launch) { m_lattice.set_cell_launch(launch); }

@@ -11,6 +11,7 @@
 /// cells outside the box in x or y are skipped (they are solid: the channel lies inside
 /// its box, and a node near the wall only meets solid cells of zero velocity).
 
+#include "capflow/core/slice_rect.hpp"
 #include "capflow/core/vec3.hpp"
 #include "capflow/ibm/delta.hpp"
 #include "capflow/ibm/stencil.hpp"
@@ -56,8 +57,13 @@ void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real
                              const Vec3* k2 = nullptr, const Vec3* k3 = nullptr,
                              CouplingLayout layout = default_coupling_layout);
 
-/// Zeroes the three components of the field in the global slices z_first .. z_first +
-/// n_z - 1 (modulo nz) that this rank holds.
+/// Zeroes the three components of the field in the cells of `rect` in the global slices
+/// z_first .. z_first + n_z - 1 (modulo nz) that this rank holds.
+template <class Real>
+void clear_region(const LatticeGrid& grid, int z_first, int n_z, const SliceRect& rect,
+                  Real* field);
+
+/// The same for the whole cross-section.
 template <class Real>
 void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field);
 

@@ -40,15 +40,16 @@ public:
     void set_layout(CouplingLayout layout) { m_layout = layout; }
 
     /// Sets the force field (SoA x, y, z of grid.n_cells()) to the spread of the node
-    /// forces in the global slices z_first .. z_first + n_z - 1 (mod nz) that this rank
-    /// holds, and to zero in the slices the last spread() wrote. The slices must hold
-    /// every node's stencil; elsewhere the field is not touched (it stays zero), and a
-    /// stencil cell outside them adds nothing and is counted in lost_contributions().
-    /// `bound`, if given, is a backend scalar that holds B for these forces already (a
-    /// caller that reduces the nodes anyway saves the reduction here).
+    /// forces in the cells of `rect` in the global slices z_first .. z_first + n_z - 1
+    /// (mod nz) that this rank holds, and to zero in the region the last spread() wrote.
+    /// The region must hold every node's stencil; elsewhere the field is not touched (it
+    /// stays zero), and a stencil cell outside it adds nothing and is counted in
+    /// lost_contributions(). `bound`, if given, is a backend scalar that holds B for
+    /// these forces already (a caller that reduces the nodes anyway saves the reduction
+    /// here).
     void spread(const Vec3* x, const Vec3* force, Index n_nodes, int z_first, int n_z,
-                Real* force_field, const double* bound = nullptr);
-    /// Stencil cells that fell outside the slices in all spreads so far (waits for the
+                const SliceRect& rect, Real* force_field, const double* bound = nullptr);
+    /// Stencil cells that fell outside the region in all spreads so far (waits for the
     /// device): non-zero only when nodes moved further in a step than the slices allow,
     /// i.e. a numerical blow-up.
     unsigned long long lost_contributions() const;
@@ -59,8 +60,9 @@ private:
     LatticeGrid m_grid;
     DeviceBuffer<unsigned long long> m_sums; ///< fixed-point sums of the slices, zero between calls
     DeviceBuffer<double> m_bound;            ///< B of the current spread
-    DeviceBuffer<unsigned long long> m_lost; ///< count of stencil cells outside the slices
+    DeviceBuffer<unsigned long long> m_lost; ///< count of stencil cells outside the region
     int m_last_first = 0, m_last_count = 0;
+    SliceRect m_last_rect;
 };
 
 extern template class ForceSpreading<float>;

@@ -4,6 +4,7 @@
 /// (collision, wall rule, force field) instantiated once per combination in
 /// src/lbm/stream_collide_*.cpp and chosen at setup by select_stream_collide.
 
+#include "capflow/core/slice_rect.hpp"
 #include "capflow/lbm/kernels/collision.hpp"
 #include "capflow/lbm/lattice.hpp"
 
@@ -44,12 +45,13 @@ template <class Real>
 void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
                      Real* density_deviation, Real* velocity);
 
-/// Velocity (with the half-force correction) of the cells in the slices z_first ..
-/// z_first + n_z - 1 (modulo nz) only: what the immersed boundary interpolates from.
-/// velocity: SoA x, y, z of n_cells each; other slices are left as they are.
+/// Velocity (with the half-force correction) of the cells of `rect` in the slices
+/// z_first .. z_first + n_z - 1 (modulo nz) only: what the immersed boundary interpolates
+/// from. velocity: SoA x, y, z of n_cells each; other cells are left as they are.
 template <class Real>
 void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
-                             const Real* body_force, int z_first, int n_z, Real* velocity);
+                             const Real* body_force, int z_first, int n_z, const SliceRect& rect,
+                             Real* velocity);
 
 /// Sets every cell to equilibrium at rho = 1 with the velocity (0, 0, uz_slice) that
 /// is given per slice node (nx * ny values, the same for every z); uz is reduced by
