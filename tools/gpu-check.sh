@@ -111,6 +111,11 @@ for prec in fp32 fp64; do
   build/gpu/src/capflow bench --scene "$out/fig5_$prec.toml" "${timing[@]}" \
     --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
 done
+# The cheaper node advance (one interpolation a step instead of four), which the
+# accuracy-cost study found within 1 % of RK4 (docs/accuracy-cost.md).
+sed 's/^\[numerics\]$/[numerics]\nmembrane_integrator = "euler"/' "$out/fig5_fp32.toml" > "$out/fig5_fp32_euler.toml"
+build/gpu/src/capflow bench --scene "$out/fig5_fp32_euler.toml" "${timing[@]}" \
+  --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
 
 step "two ranks on the one GPU: Womersley against one rank, and the halo cost"
 sed -e 's/^length_over_a0 = .*/length_over_a0 = 0.4375/' \
