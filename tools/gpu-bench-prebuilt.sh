@@ -29,8 +29,14 @@ for prec in fp32 fp64; do
   "$capflow" bench --scene "$out/fig5_$prec.toml" "${timing[@]}" \
     --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
 done
+sed 's/^\[numerics\]$/[numerics]\nmembrane_integrator = "euler"/' "$out/fig5_fp32.toml" > "$out/fig5_fp32_euler.toml"
+"$capflow" bench --scene "$out/fig5_fp32_euler.toml" "${timing[@]}" \
+  --json "$out/bench-capsule.jsonl" | tee -a "$out/bench-capsule.txt"
+"$capflow" run inputs/validation/womersley_tube.toml --out "$out/womersley-gpu" | tail -2
+# The bounds of tools/gpu-check.sh (set before any GPU run; reasons there).
+$py tools/compare_runs.py .carry/reference/womersley-cpu "$out/womersley-gpu" --tol 1e-10 \
+  | tail -3 | tee "$out/compare-womersley.txt"
 "$capflow" run .carry/reference/capsule_short.toml --out "$out/capsule-gpu" | tail -2
-# The bound of tools/gpu-check.sh (1e-7, set before any GPU run; reasons there).
 $py tools/compare_runs.py .carry/reference/capsule-cpu "$out/capsule-gpu" --tol 1e-7 \
   | tail -3 | tee "$out/compare-capsule.txt"
 "$capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi --cells both \

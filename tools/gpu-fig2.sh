@@ -20,7 +20,7 @@ for ca in 0.05 0.2 1.2; do
   sed -e "s/^t_star_end = .*/t_star_end = $t_end/" -e 's/^progress_every = .*/progress_every = 60.0/' \
     -e 's/^profile_every = .*/profile_every = 5.0/' \
     inputs/paper/fig2_ca$ca.toml > "$work/fig2_ca$ca.toml"
-  timeout -s TERM "$limit" build/gpu/src/capflow run "$work/fig2_ca$ca.toml" \
+  timeout -s TERM "$limit" "$capflow" run "$work/fig2_ca$ca.toml" \
     --out "$work/ca$ca" > "$work/ca$ca.log" 2>&1 &
 done
 wait || true

@@ -4,12 +4,12 @@
 # the duration of every kernel of a capsule step (the coupling chain) on the paper's
 # Fig. 5 case. Results in $OUT/ncu-fluid.txt and $OUT/ncu-capsule.txt.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-profile.sh
+# (CAPFLOW_PREBUILT=1: the carried solver, tools/gpu-build-solver.sh)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 result_dir=${OUT:-out}
 mkdir -p "$result_dir"
 source tools/gpu-build-solver.sh "$result_dir"
-capflow=build/gpu/src/capflow
 for prec in fp32 fp64; do
   timeout 120 ncu --clock-control none --kernel-name-base demangled \
     --kernel-name regex:launch_stream_collide --launch-skip 5 --launch-count 1 \
