@@ -91,6 +91,22 @@ struct TrtCollision {
     }
 };
 
+/// c x for an integer constant c, without the product where c is 1 or -1 (exact).
+template <int c, class Real>
+CAPFLOW_HD constexpr Real times(Real x)
+{
+    if constexpr (c == 1)
+        return x;
+    else if constexpr (c == -1)
+        return -x;
+    else
+        return Real(c) * x;
+}
+
+/// MRT in the orthogonal basis of mrt_basis.hpp. The 2 x 19 x 19 products with the
+/// basis matrix are written out at compile time from its nonzero entries only (IEEE
+/// arithmetic does not let a compiler drop 0 x): the same sums in the same order, so
+/// the same values, from about half the operations.
 struct MrtCollision {
     template <class Real>
     CAPFLOW_HD static Moments<Real> apply(Real (&g)[n_velocities], const CollisionRates<Real>& r,
@@ -98,31 +114,35 @@ struct MrtCollision {
     {
         const Moments<Real> m = moments_of(g, fx, fy, fz);
         Real neq[n_velocities], source[n_velocities];
-        CAPFLOW_UNROLL
-        for (int q = 0; q < n_velocities; ++q) {
-            neq[q] = g[q] - equilibrium_shifted(q, m);
-            source[q] = guo_source(q, m, fx, fy, fz);
-        }
+        for_velocities<0, n_velocities>([&](auto qq) {
+            constexpr int q = decltype(qq)::value;
+            neq[q] = g[q] - equilibrium_shifted<q>(m);
+            source[q] = guo_source<q>(m, fx, fy, fz);
+        });
         Real change[n_moments];
-        CAPFLOW_UNROLL
-        for (int k = 0; k < n_moments; ++k) {
+        for_velocities<0, n_moments>([&](auto kk) {
+            constexpr int k = decltype(kk)::value;
             Real m_neq = 0, m_source = 0;
-            CAPFLOW_UNROLL
-            for (int q = 0; q < n_velocities; ++q) {
-                m_neq += Real(mrt_moment(k, q)) * neq[q];
-                m_source += Real(mrt_moment(k, q)) * source[q];
-            }
+            for_velocities<0, n_velocities>([&](auto qq) {
+                constexpr int q = decltype(qq)::value, entry = mrt_moment(k, q);
+                if constexpr (entry != 0) {
+                    m_neq += times<entry>(neq[q]);
+                    m_source += times<entry>(source[q]);
+                }
+            });
             const Real s = r.mrt[k];
             change[k] = (-s * m_neq + (Real(1) - Real(0.5) * s) * m_source) / Real(mrt_norm2(k));
-        }
-        CAPFLOW_UNROLL
-        for (int q = 0; q < n_velocities; ++q) {
+        });
+        for_velocities<0, n_velocities>([&](auto qq) {
+            constexpr int q = decltype(qq)::value;
             Real delta = 0;
-            CAPFLOW_UNROLL
-            for (int k = 0; k < n_moments; ++k)
-                delta += Real(mrt_moment(k, q)) * change[k];
+            for_velocities<0, n_moments>([&](auto kk) {
+                constexpr int k = decltype(kk)::value, entry = mrt_moment(k, q);
+                if constexpr (entry != 0)
+                    delta += times<entry>(change[k]);
+            });
             g[q] += delta;
-        }
+        });
         return m;
     }
 };

@@ -93,4 +93,26 @@ CAPFLOW_HD inline Real guo_source(int q, const Moments<Real>& m, Real fx, Real f
                 Real(9) * cu * (Real(cx(q)) * fx + Real(cy(q)) * fy + Real(cz(q)) * fz));
 }
 
+/// The same two for a velocity known at compile time, from the nonzero components of c_q
+/// only (the same values: the dropped terms are products by 0).
+template <int q, class Real>
+CAPFLOW_HD inline Real equilibrium_shifted(const Moments<Real>& m)
+{
+    const Real cu = c_dot<q>(m.ux, m.uy, m.uz);
+    const Real u2 = m.ux * m.ux + m.uy * m.uy + m.uz * m.uz;
+    const Real rho = Real(1) + m.density_deviation;
+    const Real w = Real(weight(q));
+    return w * (m.density_deviation + rho * (Real(3) * cu + Real(4.5) * cu * cu - Real(1.5) * u2));
+}
+
+template <int q, class Real>
+CAPFLOW_HD inline Real guo_source(const Moments<Real>& m, Real fx, Real fy, Real fz)
+{
+    const Real cu = c_dot<q>(m.ux, m.uy, m.uz);
+    const Real w = Real(weight(q));
+    return w * (Real(3) * ((Real(cx(q)) - m.ux) * fx + (Real(cy(q)) - m.uy) * fy +
+                           (Real(cz(q)) - m.uz) * fz) +
+                Real(9) * cu * c_dot<q>(fx, fy, fz));
+}
+
 } // namespace capflow::lbm
