@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# A change's outcome on the card it is measured on: the fused kernel (TRT, Bouzidi, the
-# paper's 80 x 80 x 320 lattice) and the Fig. 5 capsule step, timed with a baseline
+# A change's outcome on the card it is measured on: the fused kernel (TRT and MRT with
+# Bouzidi walls, BGK with bounce-back, on the paper's 80 x 80 x 320 lattice) and the
+# Fig. 5 capsule step, timed with a baseline
 # solver carried from an earlier commit (.carry/gpu-bin-base: a .carry/gpu-bin that
 # `tools/carry.sh --gpu-binary` made then, renamed) and with this tree's solver
 # (build/gpu, which tools/gpu-check.sh builds, or with CAPFLOW_PREBUILT=1 the carried
@@ -30,8 +31,12 @@ for build in baseline current; do
     label="baseline $(cut -c1-7 .carry/gpu-bin-base/commit)"
   fi
   echo "=== $label" | tee -a "$log"
-  "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi --kernel specialised \
-    --precision both "${timing[@]}" 2>&1 | grep -E "MLUPS|fp32|fp64" | tee -a "$log"
+  for operator in "trt bouzidi" "mrt bouzidi" "bgk bounce-back"; do
+    read -r collision wall <<< "$operator"
+    echo "--- $collision, $wall" | tee -a "$log"
+    "$capflow" bench --diameter 80 --length 320 --collision "$collision" --wall "$wall" \
+      --kernel specialised --precision both "${timing[@]}" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+  done
   for prec in fp32 fp64; do
     "$capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" 2>&1 \
       | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
