@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""The fused kernel's speed against the memory-bandwidth limit, from `capflow bench --json`.
+
+Usage: tools/plot_performance.py OUT.png LABEL=FILE.jsonl [LABEL=FILE.jsonl ...]
+
+One group of bars per kernel configuration (lattice, collision, walls, launch), one bar
+per precision and file (e.g. a baseline commit and the current one on the same card),
+as the fraction of the bandwidth limit that each record carries (`fraction_of_peak`),
+with the MLUPS written on the bar. Needs numpy and matplotlib.
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_records(path):
+    with open(path) as f:
+        return [r for r in (json.loads(line) for line in f if line.strip()) if "kernel" in r]
+
+
+def configuration(r):
+    return (f"{r['diameter']}×{r['diameter']}×{r['length']}\n{r['collision']}, {r['wall']}"
+            f"\n{r['kernel']}, {r.get('launch', 'box')}")
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__)
+        return 2
+    out = sys.argv[1]
+    series = []
+    for arg in sys.argv[2:]:
+        label, _, path = arg.partition("=")
+        series.append((label, read_records(path)))
+    configs = []
+    for _, records in series:
+        for r in records:
+            if configuration(r) not in configs:
+                configs.append(configuration(r))
+    bars = [(label, precision) for label, _ in series for precision in ("fp32", "fp64")]
+    width = 0.8 / len(bars)
+    fig, ax = plt.subplots(figsize=(max(6, 1.6 * len(configs)), 4.5))
+    for b, (label, precision) in enumerate(bars):
+        records = dict(series)[label]
+        values, mlups = [], []
+        for c in configs:
+            match = [r for r in records if configuration(r) == c and r["precision"] == precision]
+            values.append(match[-1]["fraction_of_peak"] if match else np.nan)
+            mlups.append(match[-1]["mlups"] if match else np.nan)
+        x = np.arange(len(configs)) + (b - (len(bars) - 1) / 2) * width
+        rects = ax.bar(x, values, width, label=f"{label} {precision}")
+        for rect, m in zip(rects, mlups):
+            if np.isfinite(m):
+                ax.annotate(f"{m:,.0f}", (rect.get_x() + rect.get_width() / 2, rect.get_height()),
+                            ha="center", va="bottom", fontsize=7, rotation=90)
+    ax.axhline(1.0, color="k", lw=1)
+    ax.axhline(0.94, color="k", lw=0.8, ls="--")
+    ax.text(len(configs) - 0.5, 0.95, "target 94 %", ha="right", va="bottom", fontsize=8)
+    ax.set_xticks(np.arange(len(configs)))
+    ax.set_xticklabels(configs, fontsize=8)
+    ax.set_ylim(0, 1.15)
+    ax.set_ylabel("fraction of the bandwidth limit (MLUPS on the bars)")
+    devices = sorted({r["device"] for _, records in series for r in records})
+    ax.set_title(f"fused stream-collide, {', '.join(devices)}", fontsize=10)
+    ax.legend(fontsize=8, ncol=2, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
