@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The shortest useful device batch (about a minute, no build, no PyTorch): the carried
+# solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
+# same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
+# fp64, then the CPU-GPU comparison of the capsule scene. The bandwidth limit is taken
+# as 3.0e12 B/s (the H100's measured copy rate). Results in $OUT/quick-compare.txt.
+# Usage (repository root, GPU machine, .carry carried): tools/gpu-quick-compare.sh
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${OUT:-out}
+mkdir -p "$out"
+log=$out/quick-compare.txt
+py=python3
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c 'import numpy' 2> /dev/null; then py=$candidate; break; fi
+done
+work=$(mktemp -d)
+for prec in fp32 fp64; do
+  sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_$prec.toml"
+done
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$log"
+timing=(--steps 200 --repeats 5 --warmup 50)
+for dir in .carry/gpu-bin .carry/gpu-bin-base; do
+  echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
+  export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
+  "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
+    --kernel specialised --precision both "${timing[@]}" --peak-bandwidth 3.0e12 2>&1 \
+    | grep -E "fp32|fp64" | tee -a "$log"
+  for prec in fp32 fp64; do
+    "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" 2>&1 \
+      | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+  done
+done
+export LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib"
+.carry/gpu-bin/capflow run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
+# The bound of tools/gpu-check.sh (1e-7, set before any GPU run; reasons there).
+$py tools/compare_runs.py .carry/reference/capsule-cpu "$work/capsule-gpu" --tol 1e-7 2>&1 \
+  | tail -2 | tee -a "$log"
+rm -rf "$work"
