@@ -100,15 +100,12 @@ void clear_region(const LatticeGrid& grid, int z_first, int n_z, const SliceRect
         z_first = 0;
         n_z = grid.nz;
     }
-    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
-    const int nx = grid.nx;
     for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
-        const auto j = static_cast<std::uint32_t>(i);
-        const std::uint32_t s = j / n_rect;
-        const int k = grid.local_slice(z_first + static_cast<int>(s));
+        const SliceRect::Place p = rect.place(static_cast<std::uint32_t>(i), grid.nx);
+        const int k = grid.local_slice(z_first + static_cast<int>(p.slice));
         if (k < 0)
             return;
-        const Index cell = static_cast<Index>(k) * n_slice + rect.slice_node(j - s * n_rect, nx);
+        const Index cell = static_cast<Index>(k) * n_slice + p.slice_node;
         field[cell] = field[n + cell] = field[2 * n + cell] = Real(0);
     });
 }

@@ -122,17 +122,13 @@ void ForceSpreading<Real>::spread(const Vec3* x, const Vec3* force, Index n_node
     // Back to the field's precision over the region; the sums are left zero for the next
     // spread.
     const Index n = g.n_cells();
-    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
-    const int nx = g.nx;
     for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
-        const auto j = static_cast<std::uint32_t>(i);
-        const std::uint32_t s = j / n_rect;
-        const int k = g.local_slice(z_first + static_cast<int>(s));
+        const SliceRect::Place p = rect.place(static_cast<std::uint32_t>(i), g.nx);
+        const int k = g.local_slice(z_first + static_cast<int>(p.slice));
         if (k < 0)
             return;
-        const Index node = rect.slice_node(j - s * n_rect, nx);
-        const Index box = static_cast<Index>(s) * n_slice + node;
-        const Index cell = static_cast<Index>(k) * n_slice + node;
+        const Index box = static_cast<Index>(p.slice) * n_slice + p.slice_node;
+        const Index cell = static_cast<Index>(k) * n_slice + p.slice_node;
         const double b = *bound;
         // A blown-up force (B not finite) reaches the fluid as NaN, where it is watched.
         const double unit = std::isfinite(b) ? 1.0 / fixed_point_scale(b)

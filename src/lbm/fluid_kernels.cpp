@@ -97,16 +97,14 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
         z_first = 0;
         n_z = nz;
     }
-    const auto n_rect = static_cast<std::uint32_t>(rect.n_nodes());
     for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
         const Index n = v.n_cells;
-        // 32-bit divisions (a rank holds fewer than 2^32 cells).
-        const auto j = static_cast<std::uint32_t>(i);
-        const std::uint32_t s = j / n_rect;
-        int k = (z_first + static_cast<int>(s)) % nz;
+        // A rank holds fewer than 2^32 cells: 32-bit divisions.
+        const SliceRect::Place p = rect.place(static_cast<std::uint32_t>(i), nx);
+        int k = (z_first + static_cast<int>(p.slice)) % nz;
         if (k < 0)
             k += nz;
-        const Index slice_node = rect.slice_node(j - s * n_rect, nx);
+        const Index slice_node = p.slice_node;
         const Index cell = static_cast<Index>(k) * n_slice + slice_node;
         if (v.kind[slice_node] == 0) {
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;

@@ -19,12 +19,21 @@ struct SliceRect {
     {
         return x >= x_first && x < x_first + n_x && y >= y_first && y < y_first + n_y;
     }
-    /// Slice node (x + nx y) of the i-th node of the rectangle (x fastest), i < 2^32.
-    CAPFLOW_HD Index slice_node(std::uint32_t i, int nx) const
+    /// The i-th cell of the rectangle in a range of slices (x fastest, then y, then the
+    /// slice), i < 2^32: its slice within the range and its slice node x + nx y, from
+    /// two 32-bit divisions.
+    struct Place {
+        std::uint32_t slice;
+        Index slice_node;
+    };
+    CAPFLOW_HD Place place(std::uint32_t i, int nx) const
     {
-        const auto row = i / static_cast<std::uint32_t>(n_x);
-        const auto x = static_cast<Index>(x_first) + (i - row * static_cast<std::uint32_t>(n_x));
-        return x + static_cast<Index>(nx) * (y_first + static_cast<Index>(row));
+        const auto per_slice = static_cast<std::uint32_t>(n_nodes());
+        const std::uint32_t slice = i / per_slice, in_slice = i - slice * per_slice;
+        const auto width = static_cast<std::uint32_t>(n_x);
+        const std::uint32_t row = in_slice / width;
+        const auto x = static_cast<Index>(x_first) + (in_slice - row * width);
+        return {slice, x + static_cast<Index>(nx) * (y_first + static_cast<Index>(row))};
     }
     bool operator==(const SliceRect&) const = default;
 };
