@@ -15,17 +15,21 @@ mkdir -p .carry/reference
 "$capflow" run inputs/validation/womersley_tube.toml --out .carry/reference/womersley-cpu > /dev/null
 sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_every = 1.0/' inputs/capsule_demo.toml > .carry/reference/capsule_short.toml
 "$capflow" run .carry/reference/capsule_short.toml --out .carry/reference/capsule-cpu > /dev/null
-# With --gpu-binary: a CUDA solver built here without MPI and HDF5 (its libraries are
-# the CUDA runtime, fmt and METIS, carried beside it), for a device session too short
-# to build one: tools/gpu-bench-prebuilt.sh runs it.
+# With --gpu-binary: a CUDA solver and its test binaries built here without MPI and
+# HDF5 (their libraries are the CUDA runtime, fmt and METIS, carried beside them), for
+# a device session too short to build them: tools/gpu-bench-prebuilt.sh runs the
+# solver, tools/gpu-carried-tests.sh the tests.
 if [[ "${1:-}" == --gpu-binary ]]; then
   export PATH=/usr/local/cuda/bin:$PATH
   cmake -S . -B build/cuda-portable -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-    -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=OFF \
+    -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
-  cmake --build build/cuda-portable --target capflow > /dev/null
-  mkdir -p .carry/gpu-bin
+  cmake --build build/cuda-portable > /dev/null
+  rm -rf .carry/gpu-bin
+  mkdir -p .carry/gpu-bin/tests
   cp build/cuda-portable/src/capflow .carry/gpu-bin/
+  find build/cuda-portable/tests -maxdepth 1 -type f -executable -name "test_*" \
+    -exec cp {} .carry/gpu-bin/tests/ \;
   cp -L /usr/local/cuda/lib64/libcudart.so.13 /usr/lib/x86_64-linux-gnu/libfmt.so.9 .carry/gpu-bin/
   git rev-parse HEAD > .carry/gpu-bin/commit
   echo "carried the CUDA solver: $(du -sh .carry/gpu-bin | cut -f1) in .carry/gpu-bin"
