@@ -2,9 +2,13 @@
 # The shortest useful device batch (about a minute, no build, no PyTorch): the carried
 # solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
 # same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
-# fp64, then the CPU-GPU comparison of the capsule scene. The bandwidth limit is taken
+# fp64, the first solver also on the large lattice, then the CPU-GPU comparison of the
+# capsule scene. The bandwidth limit is taken
 # as 3.0e12 B/s (the H100's measured copy rate). Results in $OUT/quick-compare.txt.
-# Usage (repository root, GPU machine, .carry carried): tools/gpu-quick-compare.sh
+# Usage (repository root, GPU machine, .carry carried):
+#   tools/gpu-quick-compare.sh [SOLVER_DIR ...]   (default: .carry/gpu-bin .carry/gpu-bin-base)
+# Each SOLVER_DIR holds a capflow binary, its libraries and its commit (tools/carry.sh);
+# the CPU-GPU comparison runs the first.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
@@ -20,19 +24,27 @@ for prec in fp32 fp64; do
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$log"
 timing=(--steps 200 --repeats 5 --warmup 50)
-for dir in .carry/gpu-bin .carry/gpu-bin-base; do
+solvers=("$@")
+[[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
+for dir in "${solvers[@]}"; do
   echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
+  json=$out/bench-$(cut -c1-7 "$dir/commit").jsonl
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
-    --kernel specialised --precision both "${timing[@]}" --peak-bandwidth 3.0e12 2>&1 \
-    | grep -E "fp32|fp64" | tee -a "$log"
+    --kernel specialised --precision both "${timing[@]}" --peak-bandwidth 3.0e12 \
+    --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
   for prec in fp32 fp64; do
-    "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" 2>&1 \
+    "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" --json "$json" 2>&1 \
       | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
   done
 done
-export LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib"
-.carry/gpu-bin/capflow run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
+# The large lattice (51.5 M fluid cells) with the first solver only.
+export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
+"${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
+  --kernel specialised --precision both --steps 100 --repeats 5 --warmup 20 \
+  --peak-bandwidth 3.0e12 --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
+"${solvers[0]}/capflow" run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
 # The bound of tools/gpu-check.sh (1e-7, set before any GPU run; reasons there).
 $py tools/compare_runs.py .carry/reference/capsule-cpu "$work/capsule-gpu" --tol 1e-7 2>&1 \
   | tail -2 | tee -a "$log"

@@ -7,15 +7,22 @@
 #include "capflow/lbm/fluid_kernels.hpp"
 #include "capflow/lbm/kernels/stream_collide.hpp"
 
+#include <type_traits>
+
 namespace capflow::lbm::detail {
 
-/// Blocks per multiprocessor the fused kernel is compiled for: 3 in fp32 (at most 85
-/// registers; the TRT-Bouzidi kernels use 72-80, 24 warps resident, 19 loads each in
-/// flight; at 4 blocks ptxas spills 4-20 bytes), 2 in fp64 (at most 128; they use
-/// 119-126). A bound, so that a later change that needs more registers shows in ptxas
-/// as spills instead of silently losing a block.
-template <class Real>
-inline constexpr int stream_collide_min_blocks = sizeof(Real) == sizeof(float) ? 3 : 2;
+/// Blocks per multiprocessor the fused kernel is compiled for, so that a later change
+/// that needs more registers shows in ptxas as spills instead of silently losing a block.
+/// BGK and TRT: 4 in fp32 (at most 64 registers; the kernels use 62-64 since the wall
+/// rules work from the pulled values, 32 warps resident, 18 loads each in flight), 2 in
+/// fp64 (at most 128; they use 117-124). MRT, and the generic kernel that may run it,
+/// hold the 19 moments beside the 19 populations: 3 in fp32 (80 registers, 4-16 bytes
+/// spilled to L1) and 1 in fp64 (about 164, none spilled).
+template <class Real, class Collision>
+inline constexpr int stream_collide_min_blocks = std::is_same_v<Collision, BgkCollision> ||
+                                                         std::is_same_v<Collision, TrtCollision>
+                                                     ? (sizeof(Real) == sizeof(float) ? 4 : 2)
+                                                     : (sizeof(Real) == sizeof(float) ? 3 : 1);
 
 template <class Real, class Collision, class WallRule, ForceField field>
 void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
@@ -37,18 +44,19 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         const std::uint32_t* nodes = lattice.fluid_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each<stream_collide_min_blocks<Real>>(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
-            const auto j = static_cast<std::uint32_t>(i);
-            const std::uint32_t s = j / n_fluid;
-            const std::uint32_t packed = nodes[j - s * n_fluid];
-            const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
-            const Index slice_node = x + nx * y;
-            cell.update(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
-        });
+        for_each<stream_collide_min_blocks<Real, Collision>>(
+            n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
+                const auto j = static_cast<std::uint32_t>(i);
+                const std::uint32_t s = j / n_fluid;
+                const std::uint32_t packed = nodes[j - s * n_fluid];
+                const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
+                const Index slice_node = x + nx * y;
+                cell.update(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+            });
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each<stream_collide_min_blocks<Real>>(
+    for_each<stream_collide_min_blocks<Real, Collision>>(
         n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 

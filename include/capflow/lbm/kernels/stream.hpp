@@ -43,28 +43,31 @@ struct LatticeView {
     WallRuleKind wall_rule = WallRuleKind::bounce_back; ///< read only by RuntimeWallRule
 };
 
+/// A wall rule returns the population a cut link q brings in, from what the pull has
+/// already read: `reflected` = f*_qbar(x) (read in place of the cut link's source) and
+/// g, whose uncut entries hold their pulled values (g[qbar] = f*_qbar(x + c_q) where
+/// qbar is not cut). Only Bouzidi's s >= 1/2 branch reads one more value, f*_q(x).
 struct BounceBackWall {
     template <class Real>
-    CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>&, Index n, Index cell,
-                                    Index, std::uint32_t, int q, Real, Real wall_term)
+    CAPFLOW_HD static Real incoming(const Real*, const LatticeView<Real>&, Index, Index,
+                                    std::uint32_t, int, Real, Real wall_term, Real reflected,
+                                    const Real (&)[n_velocities])
     {
-        return f[opposite(q) * n + cell] + wall_term;
+        return reflected + wall_term;
     }
 };
 
 struct BouzidiWall {
     template <class Real>
     CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>&, Index n, Index cell,
-                                    Index forward, std::uint32_t mask, int q, Real s,
-                                    Real wall_term)
+                                    std::uint32_t mask, int q, Real s, Real wall_term,
+                                    Real reflected, const Real (&g)[n_velocities])
     {
         const int qb = opposite(q);
-        const Real reflected = f[qb * n + cell];
         if (s < Real(0.5)) {
             if ((mask >> qb) & 1u) // x + c_q is outside the channel too
                 return reflected + wall_term;
-            return Real(2) * s * reflected + (Real(1) - Real(2) * s) * f[qb * n + forward] +
-                   wall_term;
+            return Real(2) * s * reflected + (Real(1) - Real(2) * s) * g[qb] + wall_term;
         }
         const Real inverse = Real(1) / (Real(2) * s);
         return inverse * (reflected + (Real(2) * s - Real(1)) * f[q * n + cell] + wall_term);
@@ -75,12 +78,12 @@ struct BouzidiWall {
 struct RuntimeWallRule {
     template <class Real>
     CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>& v, Index n, Index cell,
-                                    Index forward, std::uint32_t mask, int q, Real s,
-                                    Real wall_term)
+                                    std::uint32_t mask, int q, Real s, Real wall_term,
+                                    Real reflected, const Real (&g)[n_velocities])
     {
         if (v.wall_rule == WallRuleKind::bouzidi)
-            return BouzidiWall::incoming(f, v, n, cell, forward, mask, q, s, wall_term);
-        return BounceBackWall::incoming(f, v, n, cell, forward, mask, q, s, wall_term);
+            return BouzidiWall::incoming(f, v, n, cell, mask, q, s, wall_term, reflected, g);
+        return BounceBackWall::incoming(f, v, n, cell, mask, q, s, wall_term, reflected, g);
     }
 };
 
@@ -105,11 +108,12 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
 ///
 /// One path for every cell: each population is first read from its source cell x - c_q
 /// (a fixed offset, plus a wrap where x - c_q crosses a periodic end of the box), a cut
-/// link from the cell itself instead (a valid address, overwritten below); then only
-/// the cut links of a boundary cell take the wall rule. A warp that holds a boundary
-/// cell (on the paper's 80 x 80 cross-section most do: every row of the tube has two)
-/// so issues its 18 loads together, as a warp of bulk cells does, and diverges only for
-/// the wall rule of its few cut links.
+/// link reading instead the value every wall rule starts from, f*_qbar(x) (the cell's
+/// own, a valid address); then only the cut links of a boundary cell take the wall
+/// rule, from the values in hand. A warp that holds a boundary cell (on the paper's
+/// 80 x 80 cross-section most do: every row of the tube has two) so issues its 18 loads
+/// together, as a warp of bulk cells does, and then diverges only for arithmetic (and
+/// Bouzidi's one load for a wall beyond the half-way point).
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, Real (&g)[n_velocities])
@@ -142,7 +146,7 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = (f + q * n)[cut ? here : shifted(-cx(q), -cy(q), -cz(q))];
+        g[q] = cut ? (f + opposite(q) * n)[here] : (f + q * n)[shifted(-cx(q), -cy(q), -cz(q))];
     }
     if (mask == 0)
         return;
@@ -150,10 +154,10 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         if ((mask >> q) & 1u) {
-            // x + c_q: read by Bouzidi's s < 1/2 branch only where that link is not cut.
-            const Index forward = shifted(cx(q), cy(q), cz(q));
-            g[q] = WallRule::incoming(f, v, n, cell, forward, mask, q, v.link_fraction[link],
-                                      v.link_wall_term[link]);
+            // g[q] is overwritten only here, and only cut links are: a rule reads the
+            // uncut entries of g, which keep their pulled values.
+            g[q] = WallRule::incoming(f, v, n, cell, mask, q, v.link_fraction[link],
+                                      v.link_wall_term[link], g[q], g);
             ++link;
         }
     }
