@@ -1,0 +1,202 @@
+// What this card gives the simplest kernel of capflow's design: a D3Q19 BGK pull
+// stream-collide over a fully periodic box (every cell fluid, no walls, no force),
+// populations in structure-of-arrays, two buffers, one thread per cell, and the same
+// pull with the collision left out (the access pattern alone). Against the card's
+// device-to-device copy rate, this separates what the design costs from what capflow's
+// fused kernel adds (walls, slice tables, forcing). Not part of the build; on the GPU
+// machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o pull_ceiling
+// && ./pull_ceiling. Times with CUDA events after warm-up, medians of 7 repeats.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+namespace {
+
+#define CHECK(call)                                                                                \
+    do {                                                                                           \
+        cudaError_t e = (call);                                                                    \
+        if (e != cudaSuccess) {                                                                    \
+            std::fprintf(stderr, "%s: %s\n", #call, cudaGetErrorString(e));                        \
+            std::exit(1);                                                                          \
+        }                                                                                          \
+    } while (0)
+
+// D3Q19: rest, 6 faces, 12 edges (weights 1/3, 1/18, 1/36); constant after unrolling.
+__host__ __device__ constexpr int cx(int q)
+{
+    constexpr int v[19] = {0, 1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0};
+    return v[q];
+}
+__host__ __device__ constexpr int cy(int q)
+{
+    constexpr int v[19] = {0, 0, 0, 1, -1, 0, 0, 1, -1, -1, 1, 0, 0, 0, 0, 1, -1, 1, -1};
+    return v[q];
+}
+__host__ __device__ constexpr int cz(int q)
+{
+    constexpr int v[19] = {0, 0, 0, 0, 0, 1, -1, 0, 0, 0, 0, 1, -1, -1, 1, 1, -1, -1, 1};
+    return v[q];
+}
+
+struct Box {
+    unsigned nx, ny, nz;
+};
+
+template <class Real, bool collide>
+__device__ void update(const Real* __restrict__ f, Real* __restrict__ g, Box b, unsigned cell)
+{
+    const unsigned n = b.nx * b.ny * b.nz, slice = b.nx * b.ny;
+    const unsigned row = cell / b.nx, z = row / b.ny, x = cell - row * b.nx, y = row - z * b.ny;
+    Real p[19];
+#pragma unroll
+    for (int q = 0; q < 19; ++q) {
+        // Source x - c_q, wrapped at every face of the box.
+        const int dx = -cx(q), dy = -cy(q), dz = -cz(q);
+        unsigned s = cell + unsigned(dx) + b.nx * unsigned(dy) + slice * unsigned(dz);
+        if (dx < 0 && x == 0)
+            s += b.nx;
+        if (dx > 0 && x == b.nx - 1)
+            s -= b.nx;
+        if (dy < 0 && y == 0)
+            s += slice;
+        if (dy > 0 && y == b.ny - 1)
+            s -= slice;
+        if (dz < 0 && z == 0)
+            s += n;
+        if (dz > 0 && z == b.nz - 1)
+            s -= n;
+        p[q] = f[size_t(q) * n + s];
+    }
+    if (collide) {
+        // BGK, tau = 0.8, shifted populations (f - w), as capflow stores them.
+        const Real w[3] = {Real(1) / 3, Real(1) / 18, Real(1) / 36};
+        Real rho = 0, jx = 0, jy = 0, jz = 0;
+#pragma unroll
+        for (int q = 0; q < 19; ++q) {
+            rho += p[q];
+            jx += cx(q) * p[q];
+            jy += cy(q) * p[q];
+            jz += cz(q) * p[q];
+        }
+        const Real r = Real(1) + rho, ux = jx / r, uy = jy / r, uz = jz / r;
+        const Real uu = Real(1.5) * (ux * ux + uy * uy + uz * uz), omega = Real(1) / Real(0.8);
+#pragma unroll
+        for (int q = 0; q < 19; ++q) {
+            const Real wq = w[q == 0 ? 0 : q < 7 ? 1 : 2];
+            const Real cu = 3 * (cx(q) * ux + cy(q) * uy + cz(q) * uz);
+            const Real eq = wq * (r * (1 + cu + Real(0.5) * cu * cu - uu) - 1);
+            p[q] += omega * (eq - p[q]);
+        }
+    }
+#pragma unroll
+    for (int q = 0; q < 19; ++q)
+        g[size_t(q) * n + cell] = p[q];
+}
+
+template <class Real, bool collide, int block, int min_blocks>
+__global__ void __launch_bounds__(block, min_blocks)
+    pull_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b)
+{
+    const unsigned cell = blockIdx.x * block + threadIdx.x;
+    if (cell < b.nx * b.ny * b.nz)
+        update<Real, collide>(f, g, b, cell);
+}
+
+float median(std::vector<float> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+template <class F>
+float time_ms(F launch, int steps)
+{
+    cudaEvent_t start, stop;
+    CHECK(cudaEventCreate(&start));
+    CHECK(cudaEventCreate(&stop));
+    for (int i = 0; i < 10; ++i)
+        launch(i);
+    std::vector<float> t;
+    for (int r = 0; r < 7; ++r) {
+        CHECK(cudaEventRecord(start));
+        for (int i = 0; i < steps; ++i)
+            launch(i);
+        CHECK(cudaEventRecord(stop));
+        CHECK(cudaEventSynchronize(stop));
+        float ms = 0;
+        CHECK(cudaEventElapsedTime(&ms, start, stop));
+        t.push_back(ms / steps);
+    }
+    CHECK(cudaGetLastError());
+    return median(t);
+}
+
+double copy_rate()
+{
+    const size_t bytes = size_t(1) << 31;
+    void *a, *b;
+    CHECK(cudaMalloc(&a, bytes));
+    CHECK(cudaMalloc(&b, bytes));
+    CHECK(cudaMemset(a, 0, bytes));
+    const float ms =
+        time_ms([&](int) { CHECK(cudaMemcpyAsync(b, a, bytes, cudaMemcpyDeviceToDevice)); }, 5);
+    CHECK(cudaFree(a));
+    CHECK(cudaFree(b));
+    return 2.0 * bytes / (ms * 1e-3);
+}
+
+template <class Real, bool collide, int block, int min_blocks>
+void run(const char* label, Box b, double peak)
+{
+    const size_t n = size_t(b.nx) * b.ny * b.nz;
+    Real *f, *g;
+    CHECK(cudaMalloc(&f, 19 * n * sizeof(Real)));
+    CHECK(cudaMalloc(&g, 19 * n * sizeof(Real)));
+    CHECK(cudaMemset(f, 0, 19 * n * sizeof(Real)));
+    CHECK(cudaMemset(g, 0, 19 * n * sizeof(Real)));
+    const unsigned blocks = unsigned((n + block - 1) / block);
+    const int steps = n > 10'000'000 ? 20 : 200;
+    const float ms = time_ms(
+        [&](int i) {
+            pull_kernel<Real, collide, block, min_blocks>
+                <<<blocks, block>>>(i % 2 ? g : f, i % 2 ? f : g, b);
+        },
+        steps);
+    const double mlups = n / (ms * 1e-3) / 1e6;
+    const double bytes = 2.0 * 19 * sizeof(Real);
+    std::printf("%-9s %-5s %3ux%3ux%3u block %3d min_blocks %d: %8.4f ms %8.0f MLUPS %5.1f %% of "
+                "the copy rate\n",
+                label, sizeof(Real) == 4 ? "fp32" : "fp64", b.nx, b.ny, b.nz, block, min_blocks, ms,
+                mlups, 100 * mlups * 1e6 * bytes / peak);
+    CHECK(cudaFree(f));
+    CHECK(cudaFree(g));
+}
+
+template <class Real>
+void sweep(Box b, double peak)
+{
+    run<Real, false, 256, 1>("pull", b, peak);
+    run<Real, true, 64, 1>("pull+BGK", b, peak);
+    run<Real, true, 128, 1>("pull+BGK", b, peak);
+    run<Real, true, 256, 1>("pull+BGK", b, peak);
+    run<Real, true, 512, 1>("pull+BGK", b, peak);
+    run<Real, true, 256, sizeof(Real) == 4 ? 4 : 2>("pull+BGK", b, peak);
+}
+
+} // namespace
+
+int main()
+{
+    cudaDeviceProp prop{};
+    CHECK(cudaGetDeviceProperties(&prop, 0));
+    const double peak = copy_rate();
+    std::printf("%s, %d multiprocessors; device-to-device copy %.3e B/s (read + write)\n",
+                prop.name, prop.multiProcessorCount, peak);
+    for (Box b : {Box{80, 80, 320}, Box{320, 320, 640}}) {
+        sweep<float>(b, peak);
+        sweep<double>(b, peak);
+    }
+}
