@@ -15,12 +15,13 @@ for prec in fp32 fp64; do
     --kernel-name regex:launch_stream_collide --launch-skip 5 --launch-count 1 \
     --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
     --section SchedulerStats --section MemoryWorkloadAnalysis \
+    --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
     "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
     --kernel specialised --cells box --precision $prec --steps 4 --repeats 1 --warmup 2 \
     > "$result_dir/ncu-fluid-$prec.txt" 2>&1
   echo "=== fluid kernel, $prec"
-  grep -E "Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
-    "$result_dir/ncu-fluid-$prec.txt" | head -30
+  grep -E "dram__bytes|gpu__time_duration|Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
+    "$result_dir/ncu-fluid-$prec.txt" | head -40
 done
 # Every kernel of a few capsule steps, after 20 steps of warm-up, timed one by one.
 timeout 180 ncu --clock-control none --kernel-name-base demangled --launch-skip 600 \
