@@ -13,8 +13,8 @@ namespace capflow::app {
 namespace {
 
 /// What the end of a step reduces over the nodes, in one pass: the spreading's bound
-/// B = sum |F|_1 and the nodes' bounding box (the next step's reach). A monoid under +
-/// for reduce.
+/// B = sum |F|_1 and the nodes' bounding box (the reach of the step after next). A monoid
+/// under + for reduce.
 struct NodeSummary {
     double force_bound;
     Vec3 low, high;
@@ -76,8 +76,15 @@ SliceRect padded_rect(const NodeSummary& s, double pad, const geometry::Channel&
 
 } // namespace
 
+/// The summaries of the last two steps, in turn. A step's reach is taken from the one
+/// before last: its reduction ended a whole step ago, so the host reads it without
+/// waiting for the coupling just queued, and queues the next step while the GPU runs
+/// this one. The nodes move less than 0.2 cells per step (the lattice's velocities), so
+/// two steps' motion stays inside the cell of padding the reach adds; a node beyond it
+/// is counted as lost (the blow-up watch), never written outside the region.
 struct PendingNodeSummary {
-    PendingSum<NodeSummary> sum;
+    PendingSum<NodeSummary> sums[2];
+    int latest = 0;
 };
 
 template <class Real>
@@ -86,18 +93,34 @@ CapsuleStage<Real>::~CapsuleStage() = default;
 namespace {
 
 /// Queues the reduction of the nodes' summary: the spreading queued next reads its
-/// bound on the device, the next prepare() its z range on the host.
+/// bound on the device, the prepare() after next its box on the host.
 void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
 {
     const Vec3 empty_low{infinity, infinity, infinity}, empty_high{-infinity, -infinity, -infinity};
-    summary.sum.start(n, NodeSummary{0.0, empty_low, empty_high}, [=] CAPFLOW_LAMBDA(Index i) {
-        return NodeSummary{ibm::force_bound_term(f[i]), x[i], x[i]};
-    });
+    summary.latest ^= 1;
+    summary.sums[summary.latest].start(
+        n, NodeSummary{0.0, empty_low, empty_high}, [=] CAPFLOW_LAMBDA(Index i) {
+            return NodeSummary{ibm::force_bound_term(f[i]), x[i], x[i]};
+        });
 }
 
+/// The same summary in both slots: where no step came before (setup, restart).
+void start_both_summaries(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
+{
+    start_summary(summary, x, f, n);
+    start_summary(summary, x, f, n);
+}
+
+/// The bound B of the latest summary, on the device.
 const double* force_bound(const PendingNodeSummary& summary)
 {
-    return &summary.sum.device_value()->force_bound;
+    return &summary.sums[summary.latest].device_value()->force_bound;
+}
+
+/// The summary of the step before the latest (waits for it, if it is still running).
+NodeSummary summary_before_latest(const PendingNodeSummary& summary)
+{
+    return summary.sums[summary.latest ^ 1].value();
 }
 
 } // namespace
@@ -132,7 +155,7 @@ CapsuleStage<Real>::CapsuleStage(const io::Scene& scene, FluidSimulation<Real>& 
     m_force = DeviceBuffer<Vec3>(std::vector<Vec3>(static_cast<std::size_t>(n)));
     // The range the first step's prepare() reads.
     m_summary = std::make_unique<PendingNodeSummary>();
-    start_summary(*m_summary, m_x.data(), m_force.data(), n);
+    start_both_summaries(*m_summary, m_x.data(), m_force.data(), n);
     for (auto& k : m_k)
         k = DeviceBuffer<Vec3>(n);
     m_velocity = DeviceBuffer<Real>(3 * static_cast<std::size_t>(m_grid.n_cells()));
@@ -199,13 +222,11 @@ void CapsuleStage<Real>::advance(FluidSimulation<Real>& fluid)
 template <class Real>
 void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
 {
-    // The slices the stencils of this step can reach: the nodes move less than a cell
-    // per step (lattice velocities < 0.2), so one cell of padding covers RK4's trial
-    // positions and the spreading from the new positions; the one range serves the
-    // interpolation, the clearing and the spreading. It was reduced at the end of the
-    // last step (or at setup): the host waits here only for that, while the fluid step
-    // queued behind it runs.
-    const NodeSummary& reach = m_summary->sum.value();
+    // The slices the stencils of this step can reach, from the nodes' box two steps ago
+    // (PendingNodeSummary): one cell of padding covers the motion since, RK4's trial
+    // positions and the spreading from the new positions; the one region serves the
+    // interpolation, the clearing and the spreading.
+    const NodeSummary reach = summary_before_latest(*m_summary);
     const double pad = ibm::delta_half_width(m_delta) + 1.0;
     padded_slices(reach, pad, m_reach_first, m_reach_count);
     m_reach_rect = padded_rect(reach, pad, m_channel);
@@ -276,8 +297,8 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     Real* field = fluid.force_field();
     ibm::clear_slices(m_grid, 0, m_channel.nz, field);
     // The range of the restored nodes, for this spreading and the next advance().
-    start_summary(*m_summary, m_x.data(), m_force.data(), n);
-    const NodeSummary& reach = m_summary->sum.value();
+    start_both_summaries(*m_summary, m_x.data(), m_force.data(), n);
+    const NodeSummary reach = summary_before_latest(*m_summary);
     padded_slices(reach, ibm::delta_half_width(m_delta), m_reach_first, m_reach_count);
     m_reach_rect = padded_rect(reach, ibm::delta_half_width(m_delta), m_channel);
     m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
