@@ -28,10 +28,13 @@ solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
 for dir in "${solvers[@]}"; do
   echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
+  # The first solver also launches a thread per fluid cell (the box is the default).
+  cells=(--cells box)
+  [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells both)
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
   json=$out/bench-$(cut -c1-7 "$dir/commit").jsonl
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
-    --kernel specialised --precision both "${timing[@]}" --peak-bandwidth 3.0e12 \
+    --kernel specialised "${cells[@]}" --precision both "${timing[@]}" --peak-bandwidth 3.0e12 \
     --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
   for prec in fp32 fp64; do
     "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" --json "$json" 2>&1 \
@@ -41,7 +44,7 @@ done
 # The large lattice (51.5 M fluid cells) with the first solver only.
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
-  --kernel specialised --precision both --steps 100 --repeats 5 --warmup 20 \
+  --kernel specialised --cells both --precision both --steps 100 --repeats 5 --warmup 20 \
   --peak-bandwidth 3.0e12 --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 "${solvers[0]}/capflow" run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
