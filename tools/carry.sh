@@ -18,20 +18,24 @@ sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_
 # With --gpu-binary: a CUDA solver and its test binaries built here without MPI and
 # HDF5 (their libraries are the CUDA runtime, fmt and METIS, carried beside them), for
 # a device session too short to build them: tools/gpu-bench-prebuilt.sh runs the
-# solver, tools/gpu-carried-tests.sh the tests.
+# solver, tools/gpu-carried-tests.sh the tests. `--gpu-binary NAME` puts them into
+# .carry/NAME instead of .carry/gpu-bin: an earlier commit's solver, checked out and built
+# so, for tools/gpu-quick-compare.sh to time beside this one.
 if [[ "${1:-}" == --gpu-binary ]]; then
+  target=.carry/${2:-gpu-bin}
   export PATH=/usr/local/cuda/bin:$PATH
   cmake -S . -B build/cuda-portable -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
     -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
   cmake --build build/cuda-portable > /dev/null
-  rm -rf .carry/gpu-bin
-  mkdir -p .carry/gpu-bin/tests
-  cp build/cuda-portable/src/capflow .carry/gpu-bin/
-  find build/cuda-portable/tests -maxdepth 1 -type f -executable -name "test_*" \
-    -exec cp {} .carry/gpu-bin/tests/ \;
-  cp -L /usr/local/cuda/lib64/libcudart.so.13 /usr/lib/x86_64-linux-gnu/libfmt.so.9 .carry/gpu-bin/
-  git rev-parse HEAD > .carry/gpu-bin/commit
-  echo "carried the CUDA solver: $(du -sh .carry/gpu-bin | cut -f1) in .carry/gpu-bin"
+  rm -rf "$target"
+  mkdir -p "$target/tests"
+  cp build/cuda-portable/src/capflow "$target/"
+  # The test binaries (~25 MB) only for this commit's solver: the device tool carries 64 MiB.
+  [[ -z "${2:-}" ]] && find build/cuda-portable/tests -maxdepth 1 -type f -executable \
+    -name "test_*" -exec cp {} "$target/tests/" \;
+  cp -L /usr/local/cuda/lib64/libcudart.so.13 /usr/lib/x86_64-linux-gnu/libfmt.so.9 "$target/"
+  git rev-parse HEAD > "$target/commit"
+  echo "carried the CUDA solver and tests: $(du -sh "$target" | cut -f1) in $target"
 fi
 echo "carried: $(du -sh .carry | cut -f1) in .carry"
