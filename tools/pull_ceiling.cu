@@ -3,8 +3,12 @@
 // populations in structure-of-arrays, two buffers, one thread per cell, and the same
 // pull with the collision left out (the access pattern alone). Against the card's
 // device-to-device copy rate, this separates what the design costs from what capflow's
-// fused kernel adds (walls, slice tables, forcing). Not part of the build; on the GPU
-// machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o pull_ceiling
+// fused kernel adds (walls, slice tables, forcing). Beside it, the same BGK update with
+// in-place streaming (esoteric pull, Lehmann, Krause & Selent 2022,
+// doi:10.3390/computation10060092): one buffer and 19 arrays where capflow streams between two (38
+// arrays), the same bytes per update; whether the card rewards the smaller footprint. Not part of
+// the build; on the GPU machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o
+// pull_ceiling
 // && ./pull_ceiling. Times with CUDA events after warm-up, medians of 7 repeats.
 #include <cuda_runtime.h>
 
@@ -45,55 +49,95 @@ struct Box {
     unsigned nx, ny, nz;
 };
 
+// BGK, tau = 0.8, shifted populations (f - w), as capflow stores them.
+template <class Real>
+__device__ void bgk(Real (&p)[19])
+{
+    const Real w[3] = {Real(1) / 3, Real(1) / 18, Real(1) / 36};
+    Real rho = 0, jx = 0, jy = 0, jz = 0;
+#pragma unroll
+    for (int q = 0; q < 19; ++q) {
+        rho += p[q];
+        jx += cx(q) * p[q];
+        jy += cy(q) * p[q];
+        jz += cz(q) * p[q];
+    }
+    const Real r = Real(1) + rho, ux = jx / r, uy = jy / r, uz = jz / r;
+    const Real uu = Real(1.5) * (ux * ux + uy * uy + uz * uz), omega = Real(1) / Real(0.8);
+#pragma unroll
+    for (int q = 0; q < 19; ++q) {
+        const Real wq = w[q == 0 ? 0 : q < 7 ? 1 : 2];
+        const Real cu = 3 * (cx(q) * ux + cy(q) * uy + cz(q) * uz);
+        const Real eq = wq * (r * (1 + cu + Real(0.5) * cu * cu - uu) - 1);
+        p[q] += omega * (eq - p[q]);
+    }
+}
+
+// The cell at x + d (unit components), wrapped at every face of the box.
+__device__ unsigned shifted(Box b, unsigned cell, unsigned x, unsigned y, unsigned z, int dx,
+                            int dy, int dz)
+{
+    const unsigned n = b.nx * b.ny * b.nz, slice = b.nx * b.ny;
+    unsigned s = cell + unsigned(dx) + b.nx * unsigned(dy) + slice * unsigned(dz);
+    if (dx < 0 && x == 0)
+        s += b.nx;
+    if (dx > 0 && x == b.nx - 1)
+        s -= b.nx;
+    if (dy < 0 && y == 0)
+        s += slice;
+    if (dy > 0 && y == b.ny - 1)
+        s -= slice;
+    if (dz < 0 && z == 0)
+        s += n;
+    if (dz > 0 && z == b.nz - 1)
+        s -= n;
+    return s;
+}
+
 template <class Real, bool collide>
 __device__ void update(const Real* __restrict__ f, Real* __restrict__ g, Box b, unsigned cell)
 {
-    const unsigned n = b.nx * b.ny * b.nz, slice = b.nx * b.ny;
+    const unsigned n = b.nx * b.ny * b.nz;
     const unsigned row = cell / b.nx, z = row / b.ny, x = cell - row * b.nx, y = row - z * b.ny;
     Real p[19];
 #pragma unroll
-    for (int q = 0; q < 19; ++q) {
-        // Source x - c_q, wrapped at every face of the box.
-        const int dx = -cx(q), dy = -cy(q), dz = -cz(q);
-        unsigned s = cell + unsigned(dx) + b.nx * unsigned(dy) + slice * unsigned(dz);
-        if (dx < 0 && x == 0)
-            s += b.nx;
-        if (dx > 0 && x == b.nx - 1)
-            s -= b.nx;
-        if (dy < 0 && y == 0)
-            s += slice;
-        if (dy > 0 && y == b.ny - 1)
-            s -= slice;
-        if (dz < 0 && z == 0)
-            s += n;
-        if (dz > 0 && z == b.nz - 1)
-            s -= n;
-        p[q] = f[size_t(q) * n + s];
-    }
-    if (collide) {
-        // BGK, tau = 0.8, shifted populations (f - w), as capflow stores them.
-        const Real w[3] = {Real(1) / 3, Real(1) / 18, Real(1) / 36};
-        Real rho = 0, jx = 0, jy = 0, jz = 0;
-#pragma unroll
-        for (int q = 0; q < 19; ++q) {
-            rho += p[q];
-            jx += cx(q) * p[q];
-            jy += cy(q) * p[q];
-            jz += cz(q) * p[q];
-        }
-        const Real r = Real(1) + rho, ux = jx / r, uy = jy / r, uz = jz / r;
-        const Real uu = Real(1.5) * (ux * ux + uy * uy + uz * uz), omega = Real(1) / Real(0.8);
-#pragma unroll
-        for (int q = 0; q < 19; ++q) {
-            const Real wq = w[q == 0 ? 0 : q < 7 ? 1 : 2];
-            const Real cu = 3 * (cx(q) * ux + cy(q) * uy + cz(q) * uz);
-            const Real eq = wq * (r * (1 + cu + Real(0.5) * cu * cu - uu) - 1);
-            p[q] += omega * (eq - p[q]);
-        }
-    }
+    for (int q = 0; q < 19; ++q)
+        p[q] = f[size_t(q) * n + shifted(b, cell, x, y, z, -cx(q), -cy(q), -cz(q))];
+    if (collide)
+        bgk(p);
 #pragma unroll
     for (int q = 0; q < 19; ++q)
         g[size_t(q) * n + cell] = p[q];
+}
+
+// Esoteric pull: q and q + 1 (odd q) are opposite; a cell reads and writes the same 19
+// places, its own for one of each pair and x + c_q's for the other, the roles swapping
+// with the parity of the step, so one buffer suffices and no two threads touch a place.
+template <class Real, int block, int min_blocks>
+__global__ void __launch_bounds__(block, min_blocks)
+    esoteric_pull_kernel(Real* __restrict__ f, Box b, bool odd)
+{
+    const unsigned n = b.nx * b.ny * b.nz;
+    const unsigned cell = blockIdx.x * block + threadIdx.x;
+    if (cell >= n)
+        return;
+    const unsigned row = cell / b.nx, z = row / b.ny, x = cell - row * b.nx, y = row - z * b.ny;
+    unsigned next[19];
+    Real p[19];
+    p[0] = f[cell];
+#pragma unroll
+    for (int q = 1; q < 19; q += 2) {
+        next[q] = shifted(b, cell, x, y, z, cx(q), cy(q), cz(q));
+        p[q] = f[size_t(odd ? q : q + 1) * n + cell];
+        p[q + 1] = f[size_t(odd ? q + 1 : q) * n + next[q]];
+    }
+    bgk(p);
+    f[cell] = p[0];
+#pragma unroll
+    for (int q = 1; q < 19; q += 2) {
+        f[size_t(odd ? q + 1 : q) * n + next[q]] = p[q];
+        f[size_t(odd ? q : q + 1) * n + cell] = p[q + 1];
+    }
 }
 
 template <class Real, bool collide, int block, int min_blocks>
@@ -148,6 +192,18 @@ double copy_rate()
     return 2.0 * bytes / (ms * 1e-3);
 }
 
+void report(const char* label, size_t real_size, Box b, int block, int min_blocks, float ms,
+            double peak)
+{
+    const double n = double(b.nx) * b.ny * b.nz;
+    const double mlups = n / (ms * 1e-3) / 1e6;
+    const double bytes = 2.0 * 19 * real_size;
+    std::printf("%-9s %-5s %3ux%3ux%3u block %3d min_blocks %d: %8.4f ms %8.0f MLUPS %5.1f %% of "
+                "the copy rate\n",
+                label, real_size == 4 ? "fp32" : "fp64", b.nx, b.ny, b.nz, block, min_blocks, ms,
+                mlups, 100 * mlups * 1e6 * bytes / peak);
+}
+
 template <class Real, bool collide, int block, int min_blocks>
 void run(const char* label, Box b, double peak)
 {
@@ -165,14 +221,27 @@ void run(const char* label, Box b, double peak)
                 <<<blocks, block>>>(i % 2 ? g : f, i % 2 ? f : g, b);
         },
         steps);
-    const double mlups = n / (ms * 1e-3) / 1e6;
-    const double bytes = 2.0 * 19 * sizeof(Real);
-    std::printf("%-9s %-5s %3ux%3ux%3u block %3d min_blocks %d: %8.4f ms %8.0f MLUPS %5.1f %% of "
-                "the copy rate\n",
-                label, sizeof(Real) == 4 ? "fp32" : "fp64", b.nx, b.ny, b.nz, block, min_blocks, ms,
-                mlups, 100 * mlups * 1e6 * bytes / peak);
+    report(label, sizeof(Real), b, block, min_blocks, ms, peak);
     CHECK(cudaFree(f));
     CHECK(cudaFree(g));
+}
+
+template <class Real, int block, int min_blocks>
+void run_in_place(Box b, double peak)
+{
+    const size_t n = size_t(b.nx) * b.ny * b.nz;
+    Real* f;
+    CHECK(cudaMalloc(&f, 19 * n * sizeof(Real)));
+    CHECK(cudaMemset(f, 0, 19 * n * sizeof(Real)));
+    const unsigned blocks = unsigned((n + block - 1) / block);
+    const int steps = n > 10'000'000 ? 20 : 200;
+    const float ms = time_ms(
+        [&](int i) {
+            esoteric_pull_kernel<Real, block, min_blocks><<<blocks, block>>>(f, b, i % 2);
+        },
+        steps);
+    report("esoteric", sizeof(Real), b, block, min_blocks, ms, peak);
+    CHECK(cudaFree(f));
 }
 
 template <class Real>
@@ -184,6 +253,8 @@ void sweep(Box b, double peak)
     run<Real, true, 256, 1>("pull+BGK", b, peak);
     run<Real, true, 512, 1>("pull+BGK", b, peak);
     run<Real, true, 256, sizeof(Real) == 4 ? 4 : 2>("pull+BGK", b, peak);
+    run_in_place<Real, 128, 1>(b, peak);
+    run_in_place<Real, 256, 1>(b, peak);
 }
 
 } // namespace
