@@ -151,27 +151,39 @@ void FluidSimulation<Real>::advance()
 template <class Real>
 void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& coupling)
 {
-    if (m_slabs.n_ranks > 1) {
-        coupling();
-        advance();
-        return;
-    }
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
     const int nl = m_slabs.local_count();
     // The coupling reads the populations of this step: everything queued so far.
     m_fluid_ready.record();
-    stream_collide(1, nl, Slices::unforced);
+    // On several ranks the faces go first and travel while the interior and the coupling
+    // run, unless the capsule forces a face: then the halo waits for the coupling.
+    const bool faces_first = m_slabs.n_ranks > 1 && !slice_forced(1) && !slice_forced(nl);
+    int first = 1, count = nl;
+    if (faces_first) {
+        stream_collide(1, 1);
+        if (nl > 1)
+            stream_collide(nl, 1);
+        m_halo.start(m_lattice.next_populations());
+        first = 2;
+        count = nl - 2;
+    }
+    if (count > 0)
+        stream_collide(first, count, Slices::unforced);
     if (!m_coupling_stream)
         m_coupling_stream = std::make_unique<Stream>(true);
     {
+        // The host waits in the coupling's copies and collectives for this stream alone:
+        // the unforced slices queued above run meanwhile.
         const StreamScope in(*m_coupling_stream);
         m_fluid_ready.wait();
         coupling();
         m_coupled.record();
     }
     m_coupled.wait();
-    stream_collide(1, nl, Slices::forced);
-    m_halo.start(m_lattice.next_populations());
+    if (count > 0)
+        stream_collide(first, count, Slices::forced);
+    if (!faces_first)
+        m_halo.start(m_lattice.next_populations());
     finish_step();
 }
 
@@ -187,19 +199,21 @@ void FluidSimulation<Real>::finish_step()
 }
 
 template <class Real>
+bool FluidSimulation<Real>::slice_forced(int local) const
+{
+    const int nz = m_channel.nz, global = m_slabs.local_begin() + local - 1;
+    return ((global - m_forced_first) % nz + nz) % nz < m_forced_count;
+}
+
+template <class Real>
 void FluidSimulation<Real>::stream_collide(int first_local, int n_local, Slices which)
 {
     // Runs of local slices that are all forced or all unforced, one launch each.
-    const int nz = m_channel.nz, begin = m_slabs.local_begin();
-    const auto forced = [&](int local) {
-        const int g = begin + local - 1;
-        return ((g - m_forced_first) % nz + nz) % nz < m_forced_count;
-    };
     int run_first = first_local;
     while (run_first < first_local + n_local) {
-        const bool run_forced = forced(run_first);
+        const bool run_forced = slice_forced(run_first);
         int run_end = run_first + 1;
-        while (run_end < first_local + n_local && forced(run_end) == run_forced)
+        while (run_end < first_local + n_local && slice_forced(run_end) == run_forced)
             ++run_end;
         if (which == Slices::all || run_forced == (which == Slices::forced))
             (run_forced ? m_stream_collide : m_stream_collide_unforced)(

@@ -114,6 +114,58 @@ t_star_end = 1.0
     }
 }
 
+TEST(Distributed, CouplingBesideTheSlabAndItsTravellingFacesFollowsTheSingleRankRun)
+{
+    // A capsule inside the first slab, its reach (slices ~4-19 of 80) away from the
+    // slab's faces on 2 and 3 ranks: the faces are computed and sent first, and the
+    // coupling runs while they travel and the unforced slices run; the forced slices
+    // follow it. Every step must equal coupling then fluid on one rank, to the same
+    // re-association bound as above (1e-9 relative).
+    const io::Scene scene = io::parse_scene(R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 20.0
+cells_per_a0 = 4
+[flow]
+Re = 10.0
+[capsule]
+Ca = 0.2
+bending_modulus = 7.8e-3
+initial_radial_position = 0.3
+initial_axial_position = 0.15
+mesh_level = 3
+[run]
+t_star_end = 1.0
+)",
+                                            "capsule.toml");
+    Simulation<double> distributed(scene);
+    io::Scene reference = scene;
+    FluidSimulation<double> alone_fluid(reference, false, parallel::Communicator::self());
+    CapsuleStage<double> alone_capsule(reference, alone_fluid);
+    const int n_local = distributed.fluid().slabs().local_count();
+    int steps_with_free_faces = 0;
+    for (int s = 1; s <= 100; ++s) {
+        distributed.advance();
+        const FluidSimulation<double>& fluid = distributed.fluid();
+        if (!fluid.slice_forced(1) && !fluid.slice_forced(n_local))
+            ++steps_with_free_faces;
+        alone_capsule.advance(alone_fluid);
+        alone_fluid.advance();
+        if (s % 25 == 0) {
+            const CapsuleSample a = distributed.capsule()->sample();
+            const CapsuleSample b = alone_capsule.sample();
+            EXPECT_NEAR(a.r_over_R, b.r_over_R, 1e-9 * b.r_over_R) << "step " << s;
+            EXPECT_NEAR(a.z_over_D, b.z_over_D, 1e-9 * b.z_over_D) << "step " << s;
+            EXPECT_NEAR(a.d12, b.d12, 1e-9 * b.d12) << "step " << s;
+            const FlowSample fa = distributed.fluid().sample(), fb = alone_fluid.sample();
+            EXPECT_NEAR(fa.max_velocity, fb.max_velocity, 1e-9 * fb.max_velocity) << "step " << s;
+            EXPECT_NEAR(fa.flow_rate, fb.flow_rate, 1e-9 * fb.flow_rate) << "step " << s;
+        }
+    }
+    // The path under test was taken: on this rank neither face was forced in most steps.
+    EXPECT_GT(steps_with_free_faces, 50);
+}
+
 TEST(Distributed, TheForceFieldIsReadOnlyInTheForcedSlicesAcrossThePeriodicEnd)
 {
     // A force in the global slices nz-2 .. 2 (through the periodic end, and on 2 or 3

@@ -61,12 +61,12 @@ public:
 
     void advance();
     /// One step whose force field `coupling` fills first, the coupling run beside the
-    /// slices it does not force: call set_forced_slices() before. On one rank the
-    /// unforced slices are queued, then the coupling in a high-priority stream of its
-    /// own, and the forced slices wait for it; the result is that of coupling() and
-    /// advance() (the unforced kernel reads neither the force field nor what the
-    /// coupling writes). On several ranks the coupling's exchanges block the host: it
-    /// runs first, then advance().
+    /// slices it does not force: call set_forced_slices() before. The unforced slices are
+    /// queued, then the coupling in a high-priority stream of its own, and the forced
+    /// slices wait for it; the result is that of coupling() and advance() (the unforced
+    /// kernel reads neither the force field nor what the coupling writes). On several
+    /// ranks the host blocks in the coupling's exchanges while the queued slices run; the
+    /// slab's faces go first and their halo travels meanwhile, unless a face is forced.
     void advance_with_coupling(const std::function<void()>& coupling);
     /// The halo exchange alone (start and finish) on the current populations: refreshes
     /// the ghosts with what they already hold; for timing the exchange.
@@ -115,6 +115,8 @@ public:
     /// The global slices z_first .. z_first + n_z - 1 (mod nz) outside which the force
     /// field is zero: only they read it in the fused step (all slices until set).
     void set_forced_slices(int z_first, int n_z);
+    /// Whether local slice `local` (1 .. local_count) reads the force field.
+    bool slice_forced(int local) const;
     /// Uniform body force along z at a step (the drive).
     double body_force_z(long step) const;
 
