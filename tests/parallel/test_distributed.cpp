@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace capflow::app {
@@ -62,17 +64,15 @@ t_star_end = 1.0
     EXPECT_EQ(pa.exact, pb.exact);
 }
 
-TEST(Distributed, CapsuleCrossingRanksAndThePeriodicEndFollowsTheSingleRankRun)
+/// The capsule scene of the tests below: a Ca = 0.2 Skalak capsule (level 3) at Re = 10
+/// in a tube of R = 10 cells and the given length, released at r0 = 0.3 R, z0 = a L.
+io::Scene capsule_scene(double length_over_a0, double axial_position)
 {
-    // A capsule released near the periodic end (z0 = 0.85 L) travels ~18 cells in 400
-    // steps: through the end and, on 3 ranks, across a slab boundary, so its owner
-    // changes. Its nodes' velocities are sums over the ranks' cells, re-associated
-    // against the single-rank sum: ~1e-16 relative per step, not amplified over 400
-    // steps of a stable capsule, so 1e-9 relative bounds the observables with room.
-    const io::Scene scene = io::parse_scene(R"(
+    return io::parse_scene(R"(
 [channel]
 radius_over_a0 = 2.5
-length_over_a0 = 10.0
+length_over_a0 = )" + std::to_string(length_over_a0) +
+                               R"(
 cells_per_a0 = 4
 [flow]
 Re = 10.0
@@ -80,35 +80,63 @@ Re = 10.0
 Ca = 0.2
 bending_modulus = 7.8e-3
 initial_radial_position = 0.3
-initial_axial_position = 0.85
+initial_axial_position = )" + std::to_string(axial_position) +
+                               R"(
 mesh_level = 3
 [run]
 t_star_end = 1.0
 )",
-                                            "capsule.toml");
+                           "capsule.toml");
+}
+
+/// Runs `steps` steps of the scene split over the world's ranks and alone on each rank
+/// (Communicator::self), comparing every `every` steps. The nodes' velocities are sums
+/// over the ranks' cells, re-associated against the single-rank sum: ~1e-16 relative per
+/// step, not amplified over a few hundred steps of a stable capsule, so 1e-9 relative
+/// bounds the observables with room. `after_step` sees the split run after each step.
+/// Returns the single-rank capsule's last sample.
+CapsuleSample
+expect_single_rank_run(const io::Scene& scene, int steps, int every,
+                       const std::function<void(Simulation<double>&, int)>& after_step)
+{
     Simulation<double> distributed(scene);
-    ASSERT_EQ(distributed.fluid().slabs().n_ranks, parallel::Communicator::world().size());
-    // The single-rank reference: a Simulation on Communicator::self().
+    EXPECT_EQ(distributed.fluid().slabs().n_ranks, parallel::Communicator::world().size());
     io::Scene reference = scene;
     FluidSimulation<double> alone_fluid(reference, false, parallel::Communicator::self());
     CapsuleStage<double> alone_capsule(reference, alone_fluid);
-    std::vector<int> owners;
-    for (int s = 1; s <= 400; ++s) {
+    for (int s = 1; s <= steps; ++s) {
         distributed.advance();
         alone_capsule.advance(alone_fluid);
         alone_fluid.advance();
-        if (s % 50 == 0) {
-            const CapsuleSample a = distributed.capsule()->sample();
-            const CapsuleSample b = alone_capsule.sample();
-            EXPECT_NEAR(a.r_over_R, b.r_over_R, 1e-9 * b.r_over_R) << "step " << s;
-            EXPECT_NEAR(a.z_over_D, b.z_over_D, 1e-9 * b.z_over_D) << "step " << s;
-            EXPECT_NEAR(a.d12, b.d12, 1e-9 * b.d12) << "step " << s;
-            EXPECT_NEAR(a.t_iso_mean, b.t_iso_mean, 1e-9 * std::abs(b.t_iso_mean)) << "step " << s;
-            owners.push_back(distributed.capsule()->owner());
-        }
+        after_step(distributed, s);
+        if (s % every != 0)
+            continue;
+        const CapsuleSample a = distributed.capsule()->sample();
+        const CapsuleSample b = alone_capsule.sample();
+        EXPECT_NEAR(a.r_over_R, b.r_over_R, 1e-9 * b.r_over_R) << "step " << s;
+        EXPECT_NEAR(a.z_over_D, b.z_over_D, 1e-9 * b.z_over_D) << "step " << s;
+        EXPECT_NEAR(a.d12, b.d12, 1e-9 * b.d12) << "step " << s;
+        EXPECT_NEAR(a.t_iso_mean, b.t_iso_mean, 1e-9 * std::abs(b.t_iso_mean)) << "step " << s;
+        const FlowSample fa = distributed.fluid().sample(), fb = alone_fluid.sample();
+        EXPECT_NEAR(fa.max_velocity, fb.max_velocity, 1e-9 * fb.max_velocity) << "step " << s;
+        EXPECT_NEAR(fa.flow_rate, fb.flow_rate, 1e-9 * fb.flow_rate) << "step " << s;
     }
+    return alone_capsule.sample();
+}
+
+TEST(Distributed, CapsuleCrossingRanksAndThePeriodicEndFollowsTheSingleRankRun)
+{
+    // Released near the periodic end (z0 = 0.85 L, L = 40 cells), the capsule travels
+    // ~18 cells in 400 steps: through the end and, on 3 ranks, across a slab boundary, so
+    // its owner changes.
+    std::vector<int> owners;
+    const CapsuleSample last = expect_single_rank_run(
+        capsule_scene(10.0, 0.85), 400, 50, [&](Simulation<double>& distributed, int s) {
+            if (s % 50 == 0)
+                owners.push_back(distributed.capsule()->owner());
+        });
     // The capsule went through the periodic end (z unwrapped beyond L = 40 cells).
-    EXPECT_GT(alone_capsule.sample().z_over_D * 20.0, 40.0);
+    EXPECT_GT(last.z_over_D * 20.0, 40.0);
     if (parallel::Communicator::world().size() > 1) {
         EXPECT_NE(owners.front(), owners.back()) << "ownership never moved";
     }
@@ -116,52 +144,18 @@ t_star_end = 1.0
 
 TEST(Distributed, CouplingBesideTheSlabAndItsTravellingFacesFollowsTheSingleRankRun)
 {
-    // A capsule inside the first slab, its reach (slices ~4-19 of 80) away from the
-    // slab's faces on 2 and 3 ranks: the faces are computed and sent first, and the
-    // coupling runs while they travel and the unforced slices run; the forced slices
-    // follow it. Every step must equal coupling then fluid on one rank, to the same
-    // re-association bound as above (1e-9 relative).
-    const io::Scene scene = io::parse_scene(R"(
-[channel]
-radius_over_a0 = 2.5
-length_over_a0 = 20.0
-cells_per_a0 = 4
-[flow]
-Re = 10.0
-[capsule]
-Ca = 0.2
-bending_modulus = 7.8e-3
-initial_radial_position = 0.3
-initial_axial_position = 0.15
-mesh_level = 3
-[run]
-t_star_end = 1.0
-)",
-                                            "capsule.toml");
-    Simulation<double> distributed(scene);
-    io::Scene reference = scene;
-    FluidSimulation<double> alone_fluid(reference, false, parallel::Communicator::self());
-    CapsuleStage<double> alone_capsule(reference, alone_fluid);
-    const int n_local = distributed.fluid().slabs().local_count();
+    // A capsule inside the first slab (L = 80 cells), its reach (slices ~4-19) away from
+    // the slab's faces on 2 and 3 ranks: the faces are computed and sent first, the
+    // coupling runs while they travel and the unforced slices run, the forced slices
+    // follow it. The result must be that of coupling then fluid on one rank.
     int steps_with_free_faces = 0;
-    for (int s = 1; s <= 100; ++s) {
-        distributed.advance();
-        const FluidSimulation<double>& fluid = distributed.fluid();
-        if (!fluid.slice_forced(1) && !fluid.slice_forced(n_local))
-            ++steps_with_free_faces;
-        alone_capsule.advance(alone_fluid);
-        alone_fluid.advance();
-        if (s % 25 == 0) {
-            const CapsuleSample a = distributed.capsule()->sample();
-            const CapsuleSample b = alone_capsule.sample();
-            EXPECT_NEAR(a.r_over_R, b.r_over_R, 1e-9 * b.r_over_R) << "step " << s;
-            EXPECT_NEAR(a.z_over_D, b.z_over_D, 1e-9 * b.z_over_D) << "step " << s;
-            EXPECT_NEAR(a.d12, b.d12, 1e-9 * b.d12) << "step " << s;
-            const FlowSample fa = distributed.fluid().sample(), fb = alone_fluid.sample();
-            EXPECT_NEAR(fa.max_velocity, fb.max_velocity, 1e-9 * fb.max_velocity) << "step " << s;
-            EXPECT_NEAR(fa.flow_rate, fb.flow_rate, 1e-9 * fb.flow_rate) << "step " << s;
-        }
-    }
+    expect_single_rank_run(capsule_scene(20.0, 0.15), 100, 25,
+                           [&](Simulation<double>& distributed, int) {
+                               const FluidSimulation<double>& fluid = distributed.fluid();
+                               const int n_local = fluid.slabs().local_count();
+                               if (!fluid.slice_forced(1) && !fluid.slice_forced(n_local))
+                                   ++steps_with_free_faces;
+                           });
     // The path under test was taken: on this rank neither face was forced in most steps.
     EXPECT_GT(steps_with_free_faces, 50);
 }
