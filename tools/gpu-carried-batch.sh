@@ -1,30 +1,60 @@
 #!/usr/bin/env bash
-# Every measurement that needs no build on the GPU machine, in one device call of about
-# six minutes: the carried solvers side by side (tools/gpu-quick-compare.sh: every
-# .carry/gpu-bin* present, this commit's first), the carried tests, the pull ceiling
-# (.carry/tools/pull_ceiling, from tools/pull_ceiling.cu) and Nsight Compute on the
-# fluid kernel and the capsule step (tools/gpu-profile.sh). Each part has its own time
-# limit, so one that hangs costs its limit, not the call. Everything lands in
-# $OUT/batch.tgz (the device returns at most 8 files), the printed output also in
+# Every device measurement of the carried solvers in one call of five to nine minutes:
+# the carried solvers side by side (tools/gpu-quick-compare.sh: every .carry/gpu-bin*
+# present, this commit's first), the pull ceiling (tools/pull_ceiling.cu), Nsight
+# Compute on the fluid kernel and the capsule step (tools/gpu-profile.sh) and the carried
+# tests. What .carry lacks is built here first with -j16: this commit's solver and tests
+# (CUDA, no MPI or HDF5, as `tools/carry.sh --gpu-binary` builds them) when .carry/gpu-bin
+# is missing, the pull ceiling when .carry/tools/pull_ceiling is. Each part has its own
+# time limit, so one that hangs costs its limit, not the call. The results are packed
+# into $OUT/batch.tgz after every part (the device returns at most 8 files, and a call
+# stopped at its limit still returns what was measured); the printed output is also
 # $OUT/batch.txt.
-# Usage (repository root, GPU machine, .carry carried): tools/gpu-carried-batch.sh
+# Usage (repository root, GPU machine, .carry carried):
+#   [GPU_CHECK_COMMIT=<sha>] tools/gpu-carried-batch.sh
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
 work=$(mktemp -d)
+log=$out/batch.txt
+: > "$log"
+pack() { cp "$log" "$work/batch.txt"; tar czf "$out/batch.tgz" -C "$work" . 2> /dev/null; }
+part() { pack; echo "=== $* ($(date +%T))" | tee -a "$log"; }
+export PATH=/usr/local/cuda/bin:$PATH
+nvidia-smi >> "$log" 2>&1
+if [[ ! -x .carry/gpu-bin/capflow ]]; then
+  part "build this commit's solver and tests (no MPI, no HDF5)"
+  timeout 300 bash -c '
+    cmake -S . -B build/gpu-carried -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+      -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
+      -DCMAKE_BUILD_TYPE=Release -DCAPFLOW_EXTRA_INCLUDE_DIRS="$PWD/.carry/include" \
+      -DCAPFLOW_EXTRA_LIBRARY_DIRS="$PWD/.carry/lib" > /dev/null &&
+      cmake --build build/gpu-carried -j 16 > "'"$work"'/build.log" 2>&1' ||
+    tail -30 "$work/build.log" | tee -a "$log"
+  mkdir -p .carry/gpu-bin/tests
+  cp build/gpu-carried/src/capflow .carry/gpu-bin/ 2>> "$log"
+  find build/gpu-carried/tests -maxdepth 1 -type f -executable -name "test_*" \
+    -exec cp {} .carry/gpu-bin/tests/ \; 2>> "$log"
+  echo "${GPU_CHECK_COMMIT:-$(git rev-parse HEAD 2> /dev/null || echo unknown)}" > .carry/gpu-bin/commit
+fi
+if [[ ! -x .carry/tools/pull_ceiling ]]; then
+  mkdir -p .carry/tools
+  nvcc -O3 -std=c++17 -arch=sm_90 -o .carry/tools/pull_ceiling tools/pull_ceiling.cu >> "$log" 2>&1
+fi
 solvers=(.carry/gpu-bin)
 for dir in .carry/gpu-bin-*; do
   [[ -x "$dir/capflow" ]] && solvers+=("$dir")
 done
-{
-  nvidia-smi
-  OUT=$work timeout 200 bash tools/gpu-quick-compare.sh "${solvers[@]}"
-  OUT=$work timeout 100 bash tools/gpu-carried-tests.sh
-  timeout 60 .carry/tools/pull_ceiling
-  OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh
-} > "$work/batch.txt" 2>&1
-mkdir -p "$out"
-cp "$work/batch.txt" "$out/batch.txt"
-tar czf "$out/batch.tgz" -C "$work" .
+part "solvers side by side: ${solvers[*]}"
+OUT=$work timeout 200 bash tools/gpu-quick-compare.sh "${solvers[@]}" >> "$log" 2>&1
+part "pull ceiling"
+timeout 60 .carry/tools/pull_ceiling >> "$log" 2>&1
+part "Nsight Compute"
+OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
+part "carried tests"
+OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1
+part "done"
 rm -rf "$work"
-grep -v '^\s*$' "$out/batch.txt" | tail -150
+grep -v '^\s*$' "$log" | tail -150
