@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Every device measurement of the carried solvers in one call of five to nine minutes:
 # the carried solvers side by side (tools/gpu-quick-compare.sh: every .carry/gpu-bin*
-# present, this commit's first), the pull ceiling (tools/pull_ceiling.cu), Nsight
-# Compute on the fluid kernel and the capsule step (tools/gpu-profile.sh) and the carried
-# tests. What .carry lacks is built here first with -j16: this commit's solver and tests
+# present, this commit's first), the pull ceiling (tools/pull_ceiling.cu), the carried
+# tests, the Fig. 5 step on 1 and 2 ranks of the one GPU where .carry/mpi-bin holds a
+# solver built with MPI (the device's Open MPI 4.1 runs Debian's 4.1 build), and Nsight
+# Compute on the fluid kernel and the capsule step (tools/gpu-profile.sh). What .carry lacks is built here first with -j16: this commit's solver and tests
 # (CUDA, no MPI or HDF5, as `tools/carry.sh --gpu-binary` builds them) when .carry/gpu-bin
 # is missing, the pull ceiling when .carry/tools/pull_ceiling is. Each part has its own
 # time limit, so one that hangs costs its limit, not the call. The results are packed
@@ -51,10 +52,19 @@ part "solvers side by side: ${solvers[*]}"
 OUT=$work timeout 200 bash tools/gpu-quick-compare.sh "${solvers[@]}" >> "$log" 2>&1
 part "pull ceiling"
 timeout 60 .carry/tools/pull_ceiling >> "$log" 2>&1
-part "Nsight Compute"
-OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
 part "carried tests"
 OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1
+if [[ -x .carry/mpi-bin/capflow ]]; then
+  part "the Fig. 5 step on 1 and 2 ranks of the one GPU (.carry/mpi-bin: MPI, no HDF5)"
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  for ranks in 1 2; do
+    LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 60 mpirun -n $ranks \
+      -x LD_LIBRARY_PATH .carry/mpi-bin/capflow bench --scene inputs/paper/fig5_ca0.05_A2.toml \
+      --steps 200 --repeats 5 --warmup 50 --json "$work/bench-ranks$ranks.jsonl" >> "$log" 2>&1
+  done
+fi
+part "Nsight Compute"
+OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
 part "done"
 rm -rf "$work"
 grep -v '^\s*$' "$log" | tail -150
