@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Every device measurement of the carried solvers in one call of five to nine minutes:
-# the carried solvers side by side (tools/gpu-quick-compare.sh: every .carry/gpu-bin*
-# present, this commit's first), the pull ceiling (tools/pull_ceiling.cu), the carried
-# tests, the Fig. 5 step on 1 and 2 ranks of the one GPU where .carry/mpi-bin holds a
-# solver built with MPI (the device's Open MPI 4.1 runs Debian's 4.1 build), and Nsight
-# Compute on the fluid kernel and the capsule step (tools/gpu-profile.sh). What .carry lacks is built here first with -j16: this commit's solver and tests
-# (CUDA, no MPI or HDF5, as `tools/carry.sh --gpu-binary` builds them) when .carry/gpu-bin
-# is missing, the pull ceiling when .carry/tools/pull_ceiling is. Each part has its own
-# time limit, so one that hangs costs its limit, not the call. The results are packed
-# into $OUT/batch.tgz after every part (the device returns at most 8 files, and a call
-# stopped at its limit still returns what was measured); the printed output is also
-# $OUT/batch.txt.
+# the pull ceiling (tools/pull_ceiling.cu; its copy rate is the bandwidth limit of what
+# follows), the carried solvers side by side (tools/gpu-quick-compare.sh: every
+# .carry/gpu-bin* present, this commit's first), the carried tests, the Fig. 5 step on 1
+# and 2 ranks of the one GPU where .carry/mpi-bin holds a solver built with MPI (the
+# device's Open MPI 4.1 runs Debian's 4.1 build), and Nsight Compute on the fluid kernel
+# and the capsule step (tools/gpu-profile.sh). What .carry lacks is built here first with
+# -j16: this commit's solver and tests (CUDA, no MPI or HDF5, as `tools/carry.sh
+# --gpu-binary` builds them) when .carry/gpu-bin is missing, the pull ceiling when
+# .carry/tools/pull_ceiling is. Each part has its own time limit, so one that hangs costs
+# its limit, not the call. The results are packed into $OUT/batch.tgz after every part
+# (the device returns at most 8 files, and a call stopped at its limit still returns
+# what was measured); the printed output is also $OUT/batch.txt.
 # Usage (repository root, GPU machine, .carry carried):
 #   [GPU_CHECK_COMMIT=<sha>] tools/gpu-carried-batch.sh
 set -uo pipefail
@@ -48,10 +49,14 @@ solvers=(.carry/gpu-bin)
 for dir in .carry/gpu-bin-*; do
   [[ -x "$dir/capflow" ]] && solvers+=("$dir")
 done
-part "solvers side by side: ${solvers[*]}"
-OUT=$work timeout 200 bash tools/gpu-quick-compare.sh "${solvers[@]}" >> "$log" 2>&1
 part "pull ceiling"
-timeout 60 .carry/tools/pull_ceiling >> "$log" 2>&1
+timeout 60 .carry/tools/pull_ceiling > "$work/pull-ceiling.txt" 2>&1
+cat "$work/pull-ceiling.txt" >> "$log"
+# The card's copy rate is the bandwidth limit of the comparison (an H200 may come).
+peak=$(sed -n 's/.*device-to-device copy \([0-9.e+]*\) B\/s.*/\1/p' "$work/pull-ceiling.txt")
+part "solvers side by side: ${solvers[*]}"
+PEAK_BANDWIDTH=${peak:-3.0e12} OUT=$work timeout 200 bash tools/gpu-quick-compare.sh \
+  "${solvers[@]}" >> "$log" 2>&1
 part "carried tests"
 OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1
 if [[ -x .carry/mpi-bin/capflow ]]; then

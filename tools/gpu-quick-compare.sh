@@ -3,8 +3,9 @@
 # solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
 # same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
 # fp64, the first solver also on the large lattice, then the CPU-GPU comparison of the
-# capsule scene. The bandwidth limit is taken
-# as 3.0e12 B/s (the H100's measured copy rate). Results in $OUT/quick-compare.txt.
+# capsule scene. The bandwidth limit is PEAK_BANDWIDTH (B/s, read + write), by default
+# 3.0e12 (the H100's measured copy rate); tools/gpu-carried-batch.sh passes the rate the
+# pull ceiling measured on the card at hand. Results in $OUT/quick-compare.txt.
 # Usage (repository root, GPU machine, .carry carried):
 #   tools/gpu-quick-compare.sh [SOLVER_DIR ...]   (default: .carry/gpu-bin .carry/gpu-bin-base)
 # Each SOLVER_DIR holds a capflow binary, its libraries and its commit (tools/carry.sh);
@@ -24,6 +25,8 @@ for prec in fp32 fp64; do
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$log"
 timing=(--steps 200 --repeats 5 --warmup 50)
+peak=${PEAK_BANDWIDTH:-3.0e12}
+echo "bandwidth limit: $peak B/s" | tee -a "$log"
 solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
 for dir in "${solvers[@]}"; do
@@ -34,7 +37,7 @@ for dir in "${solvers[@]}"; do
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
   json=$out/bench-$(cut -c1-7 "$dir/commit").jsonl
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
-    --kernel specialised "${cells[@]}" --precision both "${timing[@]}" --peak-bandwidth 3.0e12 \
+    --kernel specialised "${cells[@]}" --precision both "${timing[@]}" --peak-bandwidth "$peak" \
     --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
   for prec in fp32 fp64; do
     "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" --json "$json" 2>&1 \
@@ -45,7 +48,7 @@ done
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
   --kernel specialised --cells both --precision both --steps 100 --repeats 5 --warmup 20 \
-  --peak-bandwidth 3.0e12 --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+  --peak-bandwidth "$peak" --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 "${solvers[0]}/capflow" run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
 # The bound of tools/gpu-check.sh (1e-7, set before any GPU run; reasons there).
