@@ -193,11 +193,11 @@ void CapsuleStage<Real>::interpolate(const Vec3* x, Vec3* u, const Vec3* k, doub
 template <class Real>
 int CapsuleStage<Real>::owner() const
 {
-    const Vec3* x = m_x.data();
-    const double mean_z =
-        reduce(m_membrane.n_nodes(), 0.0, [=] CAPFLOW_LAMBDA(Index i) { return x[i].z; }) /
-        m_membrane.n_nodes();
-    return m_slabs.owner_of(static_cast<long>(std::floor(mean_z + 0.5)));
+    // The summary this step's reach came from: its reduction has ended (prepare() waited
+    // for it), so choosing the owner costs no reduction and no wait of its own.
+    const NodeSummary box = summary_before_latest(*m_summary);
+    const double centre_z = 0.5 * (box.low.z + box.high.z);
+    return m_slabs.owner_of(static_cast<long>(std::floor(centre_z + 0.5)));
 }
 
 template <class Real>

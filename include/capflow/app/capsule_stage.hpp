@@ -61,7 +61,8 @@ public:
     /// (a blow-up). Must stay 0.
     long spread_contributions_lost() const;
 
-    /// Rank whose slab holds the capsule's mean z (every rank computes the same): it
+    /// Rank whose slab holds the centre of the nodes' box, from the summary the step's
+    /// reach was taken from (every rank holds the same nodes, so all choose the same): it
     /// owns the membrane computation.
     int owner() const;
     const std::vector<std::string>& stages() const { return m_stages; }
