@@ -19,20 +19,18 @@
 namespace capflow::ibm {
 
 /// How a coupling kernel divides its work over threads. per_node: a node's whole
-/// stencil in one loop, its weights computed once per dimension (the CPU's choice: it
-/// costs 2.3x less there). per_stencil_cell: a group of group_lanes threads per node,
-/// each taking two of the 64 cells of the stencil box (the GPU's: a few thousand
-/// threads, one per node, fill 10 of an H100's 132 multiprocessors, each thread waiting
-/// on its 64 cells' loads or atomics in turn). Interpolated velocities differ between
-/// the two by the order of the sum (round-off); spread forces are bitwise the same
-/// (integer sums). `capflow bench --scene` times both.
+/// stencil in one loop, its weights computed once per dimension. per_stencil_cell: a
+/// group of group_lanes threads per node, each taking two of the 64 cells of the stencil
+/// box. per_node is the default on both backends: on the CPU it costs 2.3x less, and on
+/// the H100 (docs/performance.md, tenth session) its chain is shorter too (0.073 against
+/// 0.089 ms for the Fig. 5 capsule in fp32) and, on ~10 of 132 multiprocessors, runs
+/// beside the unforced fluid slices instead of taking the card from them: the step is
+/// 12 % (fp32) and 7 % (fp64) faster per node. Interpolated
+/// velocities differ between the two by the order of the sum (round-off); spread forces
+/// are bitwise the same (integer sums). `capflow bench --scene` times both.
 enum class CouplingLayout { per_node, per_stencil_cell };
 
-#if defined(CAPFLOW_USE_CUDA)
-inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_stencil_cell;
-#else
 inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_node;
-#endif
 
 inline const char* to_string(CouplingLayout layout)
 {
