@@ -25,9 +25,9 @@ namespace capflow::ibm {
 /// the H100 (docs/performance.md, tenth session) its chain is shorter too (0.073 against
 /// 0.089 ms for the Fig. 5 capsule in fp32) and, on ~10 of 132 multiprocessors, runs
 /// beside the unforced fluid slices instead of taking the card from them: the step is
-/// 12 % (fp32) and 7 % (fp64) faster per node. Interpolated
-/// velocities differ between the two by the order of the sum (round-off); spread forces
-/// are bitwise the same (integer sums). `capflow bench --scene` times both.
+/// 12 % (fp32) and 7 % (fp64) faster per node. Interpolated velocities differ between
+/// the two by the order of the sum (round-off); spread forces are bitwise the same
+/// (integer sums). `capflow bench --scene` times both.
 enum class CouplingLayout { per_node, per_stencil_cell };
 
 inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_node;
