@@ -11,7 +11,8 @@ namespace capflow::app {
 
 namespace {
 
-/// This rank's lattice: its slab plus one ghost slice on each side.
+/// This rank's lattice: its slab plus one ghost slice on each side. A single slab is
+/// its own z-neighbour: the pull wraps at its ends, and its ghosts are not used.
 lbm::LatticeShape lattice_shape(const geometry::Channel& channel,
                                 const parallel::SlabDecomposition& slabs)
 {
@@ -20,6 +21,10 @@ lbm::LatticeShape lattice_shape(const geometry::Channel& channel,
     shape.ny = channel.ny;
     shape.nz = slabs.local_count() + 2;
     shape.periodic_x = channel.periodic_x();
+    if (slabs.n_ranks == 1) {
+        shape.ring_first = 1;
+        shape.ring_count = slabs.local_count();
+    }
     return shape;
 }
 
@@ -79,7 +84,8 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     m_mass_correction = scene.channel.wall == lbm::WallRuleKind::bouzidi;
     if (m_mass_correction)
         m_stages.push_back("mass correction: every " + std::to_string(mass_correction_interval) +
-                           " steps (Bouzidi walls do not conserve mass)");
+                           " steps (Bouzidi walls do not conserve mass), folded into the "
+                           "next step's reads");
 
     // Initial state: the exact developed flow where the scene asks for it, else rest.
     std::vector<Real> uz(static_cast<std::size_t>(m_channel.nx) * m_channel.ny, Real(0));
@@ -194,8 +200,8 @@ void FluidSimulation<Real>::finish_step()
     m_lattice.swap();
     ++m_step;
     if (m_mass_correction && m_step % mass_correction_interval == 0)
-        lbm::shift_density(m_lattice,
-                           (m_target_mass - total_mass()) / static_cast<double>(n_fluid_cells()));
+        m_lattice.shift_density((m_target_mass - total_mass()) /
+                                static_cast<double>(n_fluid_cells()));
 }
 
 template <class Real>
@@ -318,6 +324,14 @@ std::vector<Real> FluidSimulation<Real>::slab_populations() const
     out.reserve(lbm::n_velocities * slab);
     for (int q = 0; q < lbm::n_velocities; ++q)
         out.insert(out.end(), all.begin() + q * n + n_slice, all.begin() + q * n + n_slice + slab);
+    // A pending density shift, added as the pull would add it: the state a restart loads.
+    if (m_lattice.density_shift() != 0.0)
+        for (int q = 0; q < lbm::n_velocities; ++q) {
+            const Real shift = m_lattice.population_shift(q);
+            for (std::size_t c = 0; c < slab; ++c)
+                if (m_links.kind[c % n_slice] != 0)
+                    out[q * slab + c] += shift;
+        }
     return out;
 }
 

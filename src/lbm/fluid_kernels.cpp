@@ -150,22 +150,8 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
         double sum = 0.0;
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
-            sum += static_cast<double>(f[q * v.n_cells + cell]);
+            sum += static_cast<double>(f[q * v.n_cells + cell] + v.shift(q));
         return sum;
-    });
-}
-
-template <class Real>
-void shift_density(Lattice<Real>& lattice, double delta)
-{
-    Real* f = lattice.populations();
-    const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
-    for_each(lattice.n_cells(), [=] CAPFLOW_LAMBDA(Index cell) {
-        if (v.kind[cell % v.shape.n_slice()] == 0)
-            return;
-        CAPFLOW_UNROLL
-        for (int q = 0; q < n_velocities; ++q)
-            f[q * v.n_cells + cell] += static_cast<Real>(weight(q) * delta);
     });
 }
 
@@ -178,9 +164,7 @@ void shift_density(Lattice<Real>& lattice, double delta)
                                                 int, int, const SliceRect&, Real*);                \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
-    template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index,        \
-                                                               Index);                             \
-    template void shift_density<Real>(Lattice<Real>&, double);
+    template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index, Index);
 CAPFLOW_INSTANTIATE(float)
 CAPFLOW_INSTANTIATE(double)
 #undef CAPFLOW_INSTANTIATE

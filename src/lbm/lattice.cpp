@@ -83,6 +83,8 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     v.link_fraction = m_link_fraction.data();
     v.link_wall_term = m_link_wall_term.data();
     v.wall_rule = rule;
+    for (int q : {0, 1, 7}) // one velocity of each weight class
+        v.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = population_shift(q);
     return v;
 }
 

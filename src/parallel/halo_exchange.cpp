@@ -94,7 +94,7 @@ template <class Real>
 void HaloExchange<Real>::start(const Real* f)
 {
     if (m_slabs.n_ranks == 1)
-        return; // finish() copies the faces into the ghosts in one kernel
+        return; // the pull wraps at the slab's own ends (LatticeShape::ring_first)
     const Index nl = m_slabs.local_count();
     pack(f, m_n_cells, m_n_slice, nl, face_velocities(+1), m_send_up.data());
     pack(f, m_n_cells, m_n_slice, 1, face_velocities(-1), m_send_down.data());
@@ -119,21 +119,9 @@ void HaloExchange<Real>::start(const Real* f)
 template <class Real>
 void HaloExchange<Real>::finish(Real* f)
 {
-    const Index nl = m_slabs.local_count();
-    if (m_slabs.n_ranks == 1) {
-        // Periodic ends of a single slab: its own faces fill its ghosts, both in one
-        // launch (this is on every step's path).
-        const FaceVelocities up = face_velocities(+1), down = face_velocities(-1);
-        const Index n = m_n_cells, n_slice = m_n_slice;
-        for_each(10 * n_slice, [=] CAPFLOW_LAMBDA(Index i) {
-            const Index j = i / n_slice, s = i % n_slice;
-            if (j < 5)
-                f[up.q[j] * n + s] = f[up.q[j] * n + nl * n_slice + s];
-            else
-                f[down.q[j - 5] * n + (nl + 1) * n_slice + s] = f[down.q[j - 5] * n + n_slice + s];
-        });
+    if (m_slabs.n_ranks == 1)
         return;
-    }
+    const Index nl = m_slabs.local_count();
     m_comm.wait();
     if (m_host_staged) {
         m_from_below.copy_from_host(m_host_from_below);

@@ -109,5 +109,55 @@ TEST(Pull, CutLinksTakeBouzidisInterpolationInEachBranch)
         EXPECT_EQ(g[q], h[q]) << "q = " << q;
 }
 
+TEST(Pull, PendingDensityShiftEqualsShiftedPopulationsBitwise)
+{
+    // A shift read in the pull (Lattice::shift_density) must leave the state where a pass
+    // adding w_q delta to every stored population would: same operations, same order.
+    Fixture fx;
+    const double delta = 3.7e-4;
+    LatticeView<double> view = fx.view(WallRuleKind::bouzidi);
+    for (int q : {0, 1, 7})
+        view.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = weight(q) * delta;
+    double pending[n_velocities];
+    pull<BouzidiWall>(fx.f.data(), view, middle_cell, pending);
+    for (int q = 0; q < n_velocities; ++q)
+        for (Index c = 0; c < fx.shape.n_cells(); ++c)
+            fx.f[static_cast<std::size_t>(q * fx.shape.n_cells() + c)] += weight(q) * delta;
+    double stored[n_velocities];
+    pull<BouzidiWall>(fx.f.data(), fx.view(WallRuleKind::bouzidi), middle_cell, stored);
+    for (int q = 0; q < n_velocities; ++q)
+        EXPECT_EQ(pending[q], stored[q]) << "q = " << q;
+}
+
+TEST(Pull, WrapsInZAtTheRingsEndsAndAtTheBoxs)
+{
+    // A rank's box of 6 slices whose ring is slices 1 .. 4 (one slab, ghosts 0 and 5):
+    // the pull at slice 1 takes its up-going populations from slice 4, at slice 4 its
+    // down-going ones from slice 1; a ghost slice still wraps at the box's ends.
+    constexpr Index side = 2, slices = 6;
+    LatticeShape shape{side, side, slices, true, 1, 4};
+    const std::vector<std::uint8_t> kind(side * side, 1);
+    const std::vector<std::uint32_t> mask(side * side, 0);
+    const std::vector<std::int32_t> offset(side * side, 0);
+    const Index n = shape.n_cells();
+    std::vector<double> f(static_cast<std::size_t>(n_velocities * n));
+    for (Index i = 0; i < n_velocities * n; ++i)
+        f[static_cast<std::size_t>(i)] = static_cast<double>(i); // q * n + cell
+    const LatticeView<double> view{shape,         n,       kind.data(), mask.data(),
+                                   offset.data(), nullptr, nullptr,     WallRuleKind::bounce_back};
+    const auto source_slice = [&](Index z, int q) {
+        double g[n_velocities];
+        pull<BounceBackWall>(f.data(), view, z * side * side, g);
+        return (static_cast<Index>(g[q]) - q * n) / (side * side);
+    };
+    const int up = 5, down = 6; // c = (0, 0, +1) and (0, 0, -1)
+    EXPECT_EQ(source_slice(1, up), 4);
+    EXPECT_EQ(source_slice(4, down), 1);
+    EXPECT_EQ(source_slice(2, up), 1);
+    EXPECT_EQ(source_slice(3, down), 4);
+    EXPECT_EQ(source_slice(0, up), 5);
+    EXPECT_EQ(source_slice(5, down), 0);
+}
+
 } // namespace
 } // namespace capflow::lbm

@@ -61,8 +61,11 @@ TEST(Halo, FacePopulationsArriveInTheNeighboursGhosts)
             const double ghost_high = out[q * n + (nl + 1) * n_slice + s];
             // Up-going populations come from the slice below, down-going from above;
             // the other fourteen are not sent (the pull never reads them in a ghost).
-            EXPECT_EQ(ghost_low, lbm::cz(q) == 1 ? tag(q, below, s) : -1.0) << "q " << q;
-            EXPECT_EQ(ghost_high, lbm::cz(q) == -1 ? tag(q, above, s) : -1.0) << "q " << q;
+            // One rank sends nothing: its pull wraps at the slab's ends instead.
+            const bool sent_up = lbm::cz(q) == 1 && comm.size() > 1;
+            const bool sent_down = lbm::cz(q) == -1 && comm.size() > 1;
+            EXPECT_EQ(ghost_low, sent_up ? tag(q, below, s) : -1.0) << "q " << q;
+            EXPECT_EQ(ghost_high, sent_down ? tag(q, above, s) : -1.0) << "q " << q;
         }
     // The slab itself is untouched.
     for (int q = 0; q < lbm::n_velocities; ++q)

@@ -91,7 +91,9 @@ public:
     long n_links() const { return m_n_links_slice * m_channel.nz; }
     /// The active stages, in the order a step runs them.
     const std::vector<std::string>& stages() const { return m_stages; }
-    /// Steps between two mass corrections (wall rules that do not conserve mass).
+    /// Steps between two mass corrections (wall rules that do not conserve mass: the
+    /// linear Bouzidi rule on curved walls leaks mass at O(|u| s) per link; Bao, Yuan &
+    /// Schaefer 2008, doi:10.1016/j.jcp.2007.12.007, discuss the loss).
     static constexpr long mass_correction_interval = 64;
     /// u (SoA x, y, z) of every local cell (ghost slices included) at the current time.
     std::vector<Real> velocity_to_host() const;

@@ -61,18 +61,11 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
                             const Real* body_force);
 
 /// Sum of rho - 1 over the fluid cells of each slice first_slice .. + n_slices - 1 (the
-/// stored post-collision populations). A slice's sum is computed in an order that does
-/// not depend on the other slices, so the total over the channel, added slice by slice
-/// in global order, is the same bitwise on any number of ranks.
+/// post-collision populations, with the lattice's pending density shift). A slice's sum is computed
+/// in an order that does not depend on the other slices, so the total over the channel, added slice
+/// by slice in global order, is the same bitwise on any number of ranks.
 template <class Real>
 std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index first_slice,
                                             Index n_slices);
-
-/// Adds delta to rho in every fluid cell at rest velocity change zero (g_q += w_q delta).
-/// Used to hold the total mass fixed where the wall rule does not conserve it: the
-/// linear Bouzidi rule on curved walls leaks mass at O(|u| s) per link
-/// (Bao, Yuan & Schaefer 2008, doi:10.1016/j.jcp.2007.12.007 discuss the loss).
-template <class Real>
-void shift_density(Lattice<Real>& lattice, double delta);
 
 } // namespace capflow::lbm

@@ -3,6 +3,7 @@
 /// data of one cross-section, and the optional per-cell force field.
 
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/lbm/d3q19.hpp"
 #include "capflow/lbm/kernels/stream.hpp"
 
 #include <cstdint>
@@ -37,7 +38,21 @@ public:
     const Real* populations() const { return m_f[m_current].data(); }
     Real* populations() { return m_f[m_current].data(); }
     Real* next_populations() { return m_f[1 - m_current].data(); }
-    void swap() { m_current = 1 - m_current; }
+    /// The step's output becomes the current populations; they hold any pending shift.
+    void swap()
+    {
+        m_current = 1 - m_current;
+        m_density_shift = 0.0;
+    }
+    /// Adds delta to rho in every fluid cell at no change of velocity (f_q += w_q delta),
+    /// without a pass over the lattice: every read through view() adds it until the next
+    /// swap, so the next fused step writes it into its output. Folded this way, the mass
+    /// correction of a Bouzidi wall costs no bytes of its own.
+    void shift_density(double delta) { m_density_shift += delta; }
+    /// The pending shift of rho, read by the checks and I/O that take the stored values.
+    double density_shift() const { return m_density_shift; }
+    /// w_q delta as the populations' type, per weight class (rest, axis, diagonal).
+    Real population_shift(int q) const { return static_cast<Real>(weight(q) * m_density_shift); }
 
     bool has_force_field() const { return !m_force.empty(); }
     CellLaunch cell_launch() const { return m_cell_launch; }
@@ -52,7 +67,11 @@ public:
     /// Populations of every cell to host memory (checks and I/O only).
     std::vector<Real> populations_to_host() const { return m_f[m_current].to_host(); }
     /// Sets the current populations of every cell (a restart).
-    void load_populations(const std::vector<Real>& host) { m_f[m_current].copy_from_host(host); }
+    void load_populations(const std::vector<Real>& host)
+    {
+        m_f[m_current].copy_from_host(host);
+        m_density_shift = 0.0;
+    }
 
 private:
     LatticeShape m_shape;
@@ -66,6 +85,7 @@ private:
     DeviceBuffer<Real> m_force;
     DeviceBuffer<std::uint32_t> m_fluid_nodes;
     CellLaunch m_cell_launch = CellLaunch::box;
+    double m_density_shift = 0.0;
 };
 
 extern template class Lattice<float>;

@@ -1,8 +1,9 @@
 #pragma once
 /// Exchange of the populations that cross the z-faces of a rank's slab (the five
 /// D3Q19 velocities with c_z = +1 through the upper face, the five with c_z = -1
-/// through the lower one) into the neighbours' ghost slices; with one rank the slab is
-/// its own neighbour across the periodic ends. Split into start (pack, stage to the
+/// through the lower one) into the neighbours' ghost slices. With one rank there is
+/// nothing to exchange: the slab is its own neighbour across the periodic ends, and the
+/// pull wraps there itself (LatticeShape::ring_first). Split into start (pack, stage to the
 /// host, post the messages) and finish (wait, unpack), so the interior of the slab can
 /// be computed while the faces travel.
 ///

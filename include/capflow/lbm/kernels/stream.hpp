@@ -20,10 +20,15 @@
 
 namespace capflow::lbm {
 
-/// The box and its periodicity; z is always periodic.
+/// The box and its periodicity; z is always periodic. A pull in z wraps at the ends
+/// of the slices ring_first .. ring_first + ring_count - 1 (ring_count 0: the whole
+/// box), and at the box's own ends outside them. One rank's slab is its own
+/// neighbour across the channel's periodic ends: there the ring is the slab (slices
+/// 1 .. nl), so the pull reads the far face directly and the ghosts are never copied.
 struct LatticeShape {
     Index nx = 1, ny = 1, nz = 1;
     bool periodic_x = false;
+    Index ring_first = 0, ring_count = 0;
     CAPFLOW_HD Index n_slice() const { return nx * ny; }
     CAPFLOW_HD Index n_cells() const { return nx * ny * nz; }
 };
@@ -41,6 +46,10 @@ struct LatticeView {
     const Real* link_fraction = nullptr;       ///< per link
     const Real* link_wall_term = nullptr;      ///< per link: 6 w_q c_q.u_w
     WallRuleKind wall_rule = WallRuleKind::bounce_back; ///< read only by RuntimeWallRule
+    /// Added to every population a pull reads: w_q delta of a density shift that the
+    /// stored populations do not hold yet (rest, axis, diagonal weights; Lattice).
+    Real population_shift[3] = {0, 0, 0};
+    CAPFLOW_HD Real shift(int q) const { return population_shift[q == 0 ? 0 : q <= 6 ? 1 : 2]; }
 };
 
 /// A wall rule returns the population a cut link q brings in, from what the pull has
@@ -59,7 +68,7 @@ struct BounceBackWall {
 
 struct BouzidiWall {
     template <class Real>
-    CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>&, Index n, Index cell,
+    CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>& v, Index n, Index cell,
                                     std::uint32_t mask, int q, Real s, Real wall_term,
                                     Real reflected, const Real (&g)[n_velocities])
     {
@@ -70,7 +79,8 @@ struct BouzidiWall {
             return Real(2) * s * reflected + (Real(1) - Real(2) * s) * g[qb] + wall_term;
         }
         const Real inverse = Real(1) / (Real(2) * s);
-        return inverse * (reflected + (Real(2) * s - Real(1)) * f[q * n + cell] + wall_term);
+        const Real own = f[q * n + cell] + v.shift(q);
+        return inverse * (reflected + (Real(2) * s - Real(1)) * own + wall_term);
     }
 };
 
@@ -127,12 +137,17 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     const auto nx = static_cast<Cell32>(s.nx), n_slice = static_cast<Cell32>(s.n_slice());
     const auto n_box = static_cast<Cell32>(s.n_cells()), here = static_cast<Cell32>(cell);
     // Added to x + d where it leaves the box through a periodic end: x for plates only,
-    // z always (the ghost slices of a rank are never updated, but the moments of a whole
-    // box are taken).
+    // z always, at the ring's ends and at the box's (the ghost slices of a rank are never
+    // updated, but the moments of a whole box are taken).
     const Cell32 x_low = s.periodic_x && p.x == 0 ? nx : 0;
     const Cell32 x_high = s.periodic_x && p.x == s.nx - 1 ? Cell32(0) - nx : 0;
-    const Cell32 z_low = p.z == 0 ? n_box : 0;
-    const Cell32 z_high = p.z == s.nz - 1 ? Cell32(0) - n_box : 0;
+    const auto ring_first = static_cast<Cell32>(s.ring_first);
+    const auto ring_slices = static_cast<Cell32>(s.ring_count > 0 ? s.ring_count : s.nz);
+    const Cell32 ring = ring_slices * n_slice, z = static_cast<Cell32>(p.z);
+    const Cell32 z_low = z == ring_first ? ring : z == 0 ? n_box : 0;
+    const Cell32 z_high = z == ring_first + ring_slices - 1    ? Cell32(0) - ring
+                          : z == static_cast<Cell32>(s.nz) - 1 ? Cell32(0) - n_box
+                                                               : 0;
     const auto wrap = [&](int dx, int dz) {
         return (dx < 0 ? x_low : dx > 0 ? x_high : 0) + (dz < 0 ? z_low : dz > 0 ? z_high : 0);
     };
@@ -142,11 +157,14 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     };
     const std::uint32_t mask =
         v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
-    g[0] = f[here];
+    // The pending density shift is added to each value as it is read, before any wall
+    // rule: the same operations, in the same order, as on populations that hold it.
+    g[0] = f[here] + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = cut ? (f + opposite(q) * n)[here] : (f + q * n)[shifted(-cx(q), -cy(q), -cz(q))];
+        g[q] = (cut ? (f + opposite(q) * n)[here] : (f + q * n)[shifted(-cx(q), -cy(q), -cz(q))]) +
+               v.shift(q);
     }
     if (mask == 0)
         return;
