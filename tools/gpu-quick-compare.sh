@@ -2,8 +2,8 @@
 # The shortest useful device batch (about a minute, no build, no PyTorch): the carried
 # solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
 # same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
-# fp64, the first solver also on the large lattice, then the CPU-GPU comparison of the
-# capsule scene. The bandwidth limit is PEAK_BANDWIDTH (B/s, read + write), by default
+# fp64, the first solver also with the other collision operators and wall rules, on the
+# Fig. 2 scene and on the large lattice, then the CPU-GPU comparison of the capsule scene. The bandwidth limit is PEAK_BANDWIDTH (B/s, read + write), by default
 # 3.0e12 (the H100's measured copy rate); tools/gpu-carried-batch.sh passes the rate the
 # pull ceiling measured on the card at hand. Results in $OUT/quick-compare.txt.
 # Usage (repository root, GPU machine, .carry carried):
@@ -44,8 +44,18 @@ for dir in "${solvers[@]}"; do
       | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
   done
 done
-# The large lattice (51.5 M fluid cells) with the first solver only.
+# The first solver's other collision operators and wall rules on the paper's lattice
+# (what each choice costs), and the Fig. 2 step (Re = 0.2, MRT: the longest run).
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
+for choice in "bgk bouzidi" "mrt bouzidi" "trt bounce-back" "bgk bounce-back"; do
+  read -r collision wall <<< "$choice"
+  "${solvers[0]}/capflow" bench --diameter 80 --length 320 --collision "$collision" --wall "$wall" \
+    --kernel specialised --cells box --precision both "${timing[@]}" --peak-bandwidth "$peak" \
+    --json "$out/bench-choices.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+done
+"${solvers[0]}/capflow" bench --scene inputs/paper/fig2_ca0.2.toml "${timing[@]}" \
+  --json "$out/bench-fig2.jsonl" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+# The large lattice (51.5 M fluid cells) with the first solver only.
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
   --kernel specialised --cells both --precision both --steps 100 --repeats 5 --warmup 20 \
   --peak-bandwidth "$peak" --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
