@@ -13,7 +13,9 @@
 # (the device returns at most 8 files, and a call stopped at its limit still returns
 # what was measured); the printed output is also $OUT/batch.txt.
 # Usage (repository root, GPU machine, .carry carried):
-#   [GPU_CHECK_COMMIT=<sha>] tools/gpu-carried-batch.sh
+#   [GPU_CHECK_COMMIT=<sha>] [BATCH_SKIP="ranks ncu"] tools/gpu-carried-batch.sh
+# BATCH_SKIP leaves out the parts it names (ranks: the 1- and 2-rank Fig. 5 step; ncu:
+# Nsight Compute), for a call that has less device time left.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
@@ -59,7 +61,8 @@ PEAK_BANDWIDTH=${peak:-3.0e12} OUT=$work timeout 200 bash tools/gpu-quick-compar
   "${solvers[@]}" >> "$log" 2>&1
 part "carried tests"
 OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1
-if [[ -x .carry/mpi-bin/capflow ]]; then
+skip=" ${BATCH_SKIP:-} "
+if [[ -x .carry/mpi-bin/capflow && "$skip" != *" ranks "* ]]; then
   part "the Fig. 5 step on 1 and 2 ranks of the one GPU (.carry/mpi-bin: MPI, no HDF5)"
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   for ranks in 1 2; do
@@ -68,8 +71,10 @@ if [[ -x .carry/mpi-bin/capflow ]]; then
       --steps 200 --repeats 5 --warmup 50 --json "$work/bench-ranks$ranks.jsonl" >> "$log" 2>&1
   done
 fi
-part "Nsight Compute"
-OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
+if [[ "$skip" != *" ncu "* ]]; then
+  part "Nsight Compute"
+  OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
+fi
 part "done"
 rm -rf "$work"
 grep -v '^\s*$' "$log" | tail -150
