@@ -47,7 +47,8 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
 
 struct BenchResult {
     std::string kernel;
-    std::string launch; ///< box | fluid
+    std::string launch;     ///< box | fluid
+    std::string wall_stage; ///< fused | separate
     std::string precision;
     double median_s = 0.0; ///< per step
     double mlups = 0.0;    ///< fluid cells
@@ -59,10 +60,11 @@ struct BenchResult {
 
 template <class Real>
 BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic,
-                        lbm::CellLaunch cells)
+                        lbm::CellLaunch cells, lbm::WallStage stage)
 {
     FluidSimulation<Real> sim(scene, generic);
     sim.set_cell_launch(cells);
+    sim.set_wall_stage(stage);
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
     Stopwatch watch;
@@ -77,6 +79,7 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     BenchResult result;
     result.kernel = generic ? "generic" : "specialised";
     result.launch = cells == lbm::CellLaunch::fluid_cells ? "fluid" : "box";
+    result.wall_stage = stage == lbm::WallStage::separate ? "separate" : "fused";
     result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
     result.median_s = per_step[per_step.size() / 2];
     result.fluid_cells = sim.n_fluid_cells();
@@ -84,7 +87,9 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     result.mlups = 1e-6 * static_cast<double>(result.fluid_cells) / result.median_s;
     // Fewest bytes a fluid-cell update must move: 19 populations read and 19 written.
     // The slice tables stay in cache; cut links add their fraction and wall term (and
-    // for Bouzidi one more population), counted here per fluid cell on average.
+    // for Bouzidi one more population), counted here per fluid cell on average. The wall
+    // pass moves more (its result written and read back): this stays the fused minimum,
+    // so both stages are measured against one limit.
     const double links_per_cell =
         static_cast<double>(sim.n_links()) / static_cast<double>(result.fluid_cells);
     const double link_bytes = links_per_cell * 2.0 * sizeof(Real);
@@ -92,6 +97,17 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     result.bandwidth =
         result.bytes_per_update * static_cast<double>(result.fluid_cells) / result.median_s;
     return result;
+}
+
+/// The one wall stage a scene's step is timed with (--wall-stage fused | separate).
+lbm::WallStage scene_wall_stage(const BenchOptions& o)
+{
+    if (o.wall_stage == "fused")
+        return lbm::WallStage::fused;
+    if (o.wall_stage == "separate")
+        return lbm::WallStage::separate;
+    throw InputError("--wall-stage", "is '" + o.wall_stage +
+                                         "'; allowed with --scene: fused, separate (one run each)");
 }
 
 /// Median seconds per call of `work` over o.repeats repeats of o.steps calls.
@@ -117,6 +133,7 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                        std::ostream* json, BenchBaseline* baseline)
 {
     Simulation<Real> sim(scene);
+    sim.fluid().set_wall_stage(scene_wall_stage(o));
     parallel::Communicator& comm = sim.fluid().communicator();
     // Timings are the slowest rank's (a step ends when every rank's does).
     const auto slowest = [&](double t) {
@@ -152,11 +169,12 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
     std::ostream null_stream(nullptr);
     std::ostream& shown = comm.is_root() ? out : null_stream;
-    fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}\n", scene.name,
+    fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}; wall rules {}\n", scene.name,
                io::to_string(scene.numerics.precision), comm.size(), sim.fluid().n_fluid_cells(),
                sim.capsule() ? fmt::format(", capsule of {} triangles",
                                            sim.capsule()->membrane().n_triangles())
-                             : "");
+                             : "",
+               o.wall_stage);
     fmt::print(shown, "{:<28} {:>12}\n", "stage", "ms per step");
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
     fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
@@ -199,21 +217,25 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              "\"sequential_step_s\": {:.6e}, "
                              "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
                              "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
-                             "\"coupling_layout\": \"{}\", "
+                             "\"coupling_layout\": \"{}\", \"wall_stage\": \"{}\", "
                              "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
                              "\"step_per_stencil_cell_s\": {:.6e}, "
                              "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
                              capsule, halo, sim.fluid().halo_bytes(), mlups,
-                             ibm::to_string(ibm::default_coupling_layout), step_in[0],
+                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage, step_in[0],
                              capsule_in[0], step_in[1], capsule_in[1]);
-    if (baseline)
-        baseline->compare({{"device", device},
-                           {"scene", scene.name},
-                           {"precision", io::to_string(scene.numerics.precision)},
-                           {"ranks", std::to_string(comm.size())}},
-                          "step_s", step, false, shown);
+    if (baseline) {
+        BenchKey key{{"device", device},
+                     {"scene", scene.name},
+                     {"precision", io::to_string(scene.numerics.precision)},
+                     {"ranks", std::to_string(comm.size())}};
+        // Baselines older than the wall pass hold fused results only.
+        if (o.wall_stage == "separate")
+            key.emplace_back("wall_stage", o.wall_stage);
+        baseline->compare(key, "step_s", step, false, shown);
+    }
     return baseline && baseline->n_regressions() > 0 ? exit_regression : exit_done;
 }
 
@@ -258,6 +280,14 @@ int bench(const BenchOptions& o, std::ostream& out)
         throw InputError("--kernel", "is '" + o.kernel + "'; allowed: specialised, generic, both");
     if (launches.empty())
         throw InputError("--cells", "is '" + o.cells + "'; allowed: box, fluid, both");
+    std::vector<lbm::WallStage> stages;
+    if (o.wall_stage == "both" || o.wall_stage == "fused")
+        stages.push_back(lbm::WallStage::fused);
+    if (o.wall_stage == "both" || o.wall_stage == "separate")
+        stages.push_back(lbm::WallStage::separate);
+    if (stages.empty())
+        throw InputError("--wall-stage",
+                         "is '" + o.wall_stage + "'; allowed: fused, separate, both");
 
     std::ofstream json;
     if (!o.json.empty())
@@ -265,43 +295,50 @@ int bench(const BenchOptions& o, std::ostream& out)
     fmt::print(out, "device: {} ({})\n", device.name, device.backend);
     fmt::print(out, "lattice: {} D = {} cells, L = {} cells; {} collision, {} walls\n", o.shape,
                o.diameter, o.length, o.collision, o.wall);
-    fmt::print(out, "{:<12} {:<6} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel", "cells",
-               "prec", "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
+    fmt::print(out, "{:<12} {:<6} {:<9} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel",
+               "cells", "walls", "prec", "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
     for (const std::string& precision : precisions)
         for (const bool generic : kernels)
-            for (const lbm::CellLaunch cells : launches) {
-                const io::Scene scene = bench_scene(o, precision);
-                const BenchResult r = precision == "fp32"
-                                          ? time_kernel<float>(o, scene, generic, cells)
-                                          : time_kernel<double>(o, scene, generic, cells);
-                const double ratio = r.bandwidth / o.peak_bandwidth;
-                fmt::print(out,
-                           "{:<12} {:<6} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} {:>7.1f}%\n",
-                           r.kernel, r.launch, r.precision, 1e3 * r.median_s, r.mlups,
-                           r.bytes_per_update, 1e-9 * r.bandwidth, 100.0 * ratio);
-                if (json)
-                    json << fmt::format(
-                        "{{\"device\": \"{}\", \"shape\": \"{}\", \"diameter\": {}, "
-                        "\"length\": {}, \"collision\": \"{}\", \"wall\": \"{}\", "
-                        "\"kernel\": \"{}\", \"launch\": \"{}\", \"precision\": \"{}\", "
-                        "\"cells\": {}, \"fluid_cells\": {}, \"median_step_s\": {:.6e}, "
-                        "\"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
-                        "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
-                        device.name, o.shape, o.diameter, o.length, o.collision, o.wall, r.kernel,
-                        r.launch, r.precision, r.cells, r.fluid_cells, r.median_s, r.mlups,
-                        r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
-                if (check)
-                    check->compare({{"device", device.name},
-                                    {"shape", o.shape},
-                                    {"diameter", std::to_string(o.diameter)},
-                                    {"length", std::to_string(o.length)},
-                                    {"collision", o.collision},
-                                    {"wall", o.wall},
-                                    {"kernel", r.kernel},
-                                    {"launch", r.launch},
-                                    {"precision", r.precision}},
-                                   "mlups", r.mlups, true, out);
-            }
+            for (const lbm::CellLaunch cells : launches)
+                for (const lbm::WallStage stage : stages) {
+                    const io::Scene scene = bench_scene(o, precision);
+                    const BenchResult r =
+                        precision == "fp32" ? time_kernel<float>(o, scene, generic, cells, stage)
+                                            : time_kernel<double>(o, scene, generic, cells, stage);
+                    const double ratio = r.bandwidth / o.peak_bandwidth;
+                    fmt::print(out,
+                               "{:<12} {:<6} {:<9} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} "
+                               "{:>7.1f}%\n",
+                               r.kernel, r.launch, r.wall_stage, r.precision, 1e3 * r.median_s,
+                               r.mlups, r.bytes_per_update, 1e-9 * r.bandwidth, 100.0 * ratio);
+                    if (json)
+                        json << fmt::format(
+                            "{{\"device\": \"{}\", \"shape\": \"{}\", \"diameter\": {}, "
+                            "\"length\": {}, \"collision\": \"{}\", \"wall\": \"{}\", "
+                            "\"kernel\": \"{}\", \"launch\": \"{}\", \"wall_stage\": \"{}\", "
+                            "\"precision\": \"{}\", "
+                            "\"cells\": {}, \"fluid_cells\": {}, \"median_step_s\": {:.6e}, "
+                            "\"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
+                            "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
+                            device.name, o.shape, o.diameter, o.length, o.collision, o.wall,
+                            r.kernel, r.launch, r.wall_stage, r.precision, r.cells, r.fluid_cells,
+                            r.median_s, r.mlups, r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
+                    if (check) {
+                        BenchKey key{{"device", device.name},
+                                     {"shape", o.shape},
+                                     {"diameter", std::to_string(o.diameter)},
+                                     {"length", std::to_string(o.length)},
+                                     {"collision", o.collision},
+                                     {"wall", o.wall},
+                                     {"kernel", r.kernel},
+                                     {"launch", r.launch},
+                                     {"precision", r.precision}};
+                        // Baselines older than the wall pass hold fused results only.
+                        if (stage == lbm::WallStage::separate)
+                            key.emplace_back("wall_stage", r.wall_stage);
+                        check->compare(key, "mlups", r.mlups, true, out);
+                    }
+                }
     return check && check->n_regressions() > 0 ? exit_regression : exit_done;
 }
 

@@ -139,6 +139,7 @@ void FluidSimulation<Real>::advance()
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
     const Index nl = m_slabs.local_count();
+    wall_pass();
     if (m_slabs.n_ranks == 1) {
         stream_collide(1, nl);
         m_halo.start(m_lattice.next_populations());
@@ -159,6 +160,7 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
     const int nl = m_slabs.local_count();
+    wall_pass();
     // The coupling reads the populations of this step: everything queued so far.
     m_fluid_ready.record();
     // On several ranks the faces go first and travel while the interior and the coupling
@@ -191,6 +193,13 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
     if (!faces_first)
         m_halo.start(m_lattice.next_populations());
     finish_step();
+}
+
+template <class Real>
+void FluidSimulation<Real>::wall_pass()
+{
+    if (m_lattice.wall_stage() == lbm::WallStage::separate)
+        lbm::compute_wall_incoming(m_lattice, m_inputs.wall_rule, 1, m_slabs.local_count());
 }
 
 template <class Real>

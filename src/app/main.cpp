@@ -90,6 +90,9 @@ int main(int argc, char** argv)
     bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");
     bench->add_option("--cells", bench_options.cells,
                       "threads launched: one per cell of the box, one per fluid cell, or both");
+    bench->add_option("--wall-stage", bench_options.wall_stage,
+                      "wall rules in the fused kernel, in a pass over the cut links before it "
+                      "(separate), or both");
     bench->add_option("--steps", bench_options.steps, "steps per timed repeat");
     bench->add_option("--repeats", bench_options.repeats, "timed repeats (median reported)");
     bench->add_option("--warmup", bench_options.warmup, "untimed steps first");

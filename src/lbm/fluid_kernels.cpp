@@ -117,6 +117,40 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
     });
 }
 
+namespace {
+
+template <class WallRule, class Real>
+void wall_pass(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice, Index n_slices)
+{
+    const Index per_slice = lattice.links_per_slice();
+    const Real* f = lattice.populations();
+    const LatticeView<Real> v = lattice.view(wall);
+    Real* incoming = lattice.wall_incoming();
+    const std::uint32_t* order = lattice.link_pass_order();
+    const auto links = static_cast<std::uint32_t>(per_slice);
+    for_each(n_slices * per_slice, [=] CAPFLOW_LAMBDA(Index i) {
+        // A rank's box holds fewer than 2^32 links (fewer than its cells): 32-bit division.
+        const auto j = static_cast<std::uint32_t>(i);
+        const std::uint32_t s = j / links, link = order[j - s * links];
+        const Index z = first_slice + s;
+        incoming[z * per_slice + link] = wall_link_incoming<WallRule>(f, v, z, link);
+    });
+}
+
+} // namespace
+
+template <class Real>
+void compute_wall_incoming(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
+                           Index n_slices)
+{
+    if (lattice.links_per_slice() == 0 || n_slices <= 0)
+        return;
+    if (wall == WallRuleKind::bouzidi)
+        wall_pass<BouzidiWall>(lattice, wall, first_slice, n_slices);
+    else
+        wall_pass<BounceBackWall>(lattice, wall, first_slice, n_slices);
+}
+
 template <class Real>
 void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
                             const Real* body_force)
@@ -162,6 +196,7 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
                                         Real*);                                                    \
     template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,   \
                                                 int, int, const SliceRect&, Real*);                \
+    template void compute_wall_incoming<Real>(Lattice<Real>&, WallRuleKind, Index, Index);         \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
     template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index, Index);

@@ -38,6 +38,32 @@ std::vector<std::uint32_t> packed_fluid_nodes(const LatticeShape& shape, const S
     return nodes;
 }
 
+/// Per cut link of the slice (nodes ascending, q ascending in a node: the order of the
+/// link arrays) its node and its velocity q | (cx + 1) << 5 | (cy + 1) << 7 | (cz + 1) << 9.
+/// And the links in the pass's order, q by q, nodes ascending within one q: neighbouring
+/// threads read one population at nearby cells.
+struct LinkTables {
+    std::vector<std::uint32_t> node, velocity, pass_order;
+};
+
+LinkTables link_tables(const SliceBoundary& b)
+{
+    LinkTables t;
+    std::vector<std::vector<std::uint32_t>> by_velocity(n_velocities);
+    for (std::size_t s = 0; s < b.kind.size(); ++s)
+        for (int q = 1; q < n_velocities; ++q)
+            if ((b.link_mask[s] >> q) & 1u) {
+                by_velocity[static_cast<std::size_t>(q)].push_back(
+                    static_cast<std::uint32_t>(t.node.size()));
+                t.node.push_back(static_cast<std::uint32_t>(s));
+                t.velocity.push_back(static_cast<std::uint32_t>(
+                    q | (cx(q) + 1) << 5 | (cy(q) + 1) << 7 | (cz(q) + 1) << 9));
+            }
+    for (const std::vector<std::uint32_t>& links : by_velocity)
+        t.pass_order.insert(t.pass_order.end(), links.begin(), links.end());
+    return t;
+}
+
 template <class Real>
 std::vector<Real> to_real(const std::vector<double>& values)
 {
@@ -62,6 +88,13 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                     "channel.cells_per_a0, channel.radius_over_a0 or channel.length_over_a0, "
                     "or run on more ranks");
     m_fluid_nodes = DeviceBuffer<std::uint32_t>(packed_fluid_nodes(shape, boundary));
+    const LinkTables links = link_tables(boundary);
+    if (links.node.size() != m_link_wall_term.size())
+        throw Error("Lattice: the link mask does not match the link arrays");
+    m_link_node = DeviceBuffer<std::uint32_t>(links.node);
+    m_link_velocity = DeviceBuffer<std::uint32_t>(links.velocity);
+    m_link_pass_order = DeviceBuffer<std::uint32_t>(links.pass_order);
+    m_wall_incoming = DeviceBuffer<Real>(links.node.size() * static_cast<std::size_t>(shape.nz));
     const auto n = static_cast<std::size_t>(shape.n_cells());
     m_f[0] = DeviceBuffer<Real>(n_velocities * n);
     m_f[1] = DeviceBuffer<Real>(n_velocities * n);
@@ -83,6 +116,10 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     v.link_fraction = m_link_fraction.data();
     v.link_wall_term = m_link_wall_term.data();
     v.wall_rule = rule;
+    v.links_per_slice = links_per_slice();
+    v.link_node = m_link_node.data();
+    v.link_velocity = m_link_velocity.data();
+    v.wall_incoming = m_wall_incoming.data();
     for (int q : {0, 1, 7}) // one velocity of each weight class
         v.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = population_shift(q);
     return v;

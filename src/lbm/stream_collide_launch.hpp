@@ -13,30 +13,26 @@ namespace capflow::lbm::detail {
 
 /// Blocks per multiprocessor the fused kernel is compiled for, so that a later change
 /// that needs more registers shows in ptxas as spills instead of silently losing a block.
-/// BGK and TRT: 4 in fp32 (at most 64 registers; the kernels use 62-64 since the wall
-/// rules work from the pulled values, 32 warps resident, 18 loads each in flight), 2 in
-/// fp64 (at most 128; they use 117-124). MRT, and the generic kernel that may run it,
-/// hold the 19 moments beside the 19 populations: 3 in fp32 (80 registers, 4-16 bytes
-/// spilled to L1) and 1 in fp64 (about 164, none spilled).
-template <class Real, class Collision>
-inline constexpr int stream_collide_min_blocks = std::is_same_v<Collision, BgkCollision> ||
-                                                         std::is_same_v<Collision, TrtCollision>
-                                                     ? (sizeof(Real) == sizeof(float) ? 4 : 2)
-                                                     : (sizeof(Real) == sizeof(float) ? 3 : 1);
+/// With the wall rules in the pull, BGK and TRT: 4 in fp32 (at most 64 registers; the
+/// kernels use 62-64, 32 warps resident, 18 loads each in flight), 2 in fp64 (at most 128;
+/// they use 117-124); after the wall pass the pull holds no rule and they fit one block
+/// more without a spill (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64). MRT, and the
+/// generic kernel that may run it, hold the 19 moments beside the 19 populations: 3 in
+/// fp32 (80 registers, 4-16 bytes spilled to L1) and 1 in fp64 (about 164, none spilled),
+/// with or without the pass (one block more spills 64-220 bytes).
+template <class Real, class Collision, class WallRule>
+inline constexpr int
+    stream_collide_min_blocks = std::is_same_v<Collision, BgkCollision> ||
+                                        std::is_same_v<Collision, TrtCollision>
+                                    ? (sizeof(Real) == sizeof(float) ? 4 : 2) +
+                                          (std::is_same_v<WallRule, AfterWallPass> ? 1 : 0)
+                                    : (sizeof(Real) == sizeof(float) ? 3 : 1);
 
-template <class Real, class Collision, class WallRule, ForceField field>
-void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
-                           Index n_slices)
+/// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
+/// the box or per fluid cell as the lattice asks.
+template <class Real, class Collision, class WallRule, class Cell>
+void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
-    StreamCollideCell<Real, Collision, WallRule, field> cell{
-        lattice.populations(),
-        lattice.next_populations(),
-        lattice.view(in.wall_rule),
-        in.rates,
-        in.body_force[0],
-        in.body_force[1],
-        in.body_force[2],
-        field == ForceField::per_cell ? lattice.force_field() : nullptr};
     const Index n_slice = lattice.shape().n_slice();
     if (lattice.cell_launch() == CellLaunch::fluid_cells) {
         // One thread per fluid cell: slice s of the range, the j-th fluid node of the
@@ -44,7 +40,7 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         const std::uint32_t* nodes = lattice.fluid_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each<stream_collide_min_blocks<Real, Collision>>(
+        for_each<stream_collide_min_blocks<Real, Collision, WallRule>>(
             n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
                 const auto j = static_cast<std::uint32_t>(i);
                 const std::uint32_t s = j / n_fluid;
@@ -56,8 +52,31 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each<stream_collide_min_blocks<Real, Collision>>(
+    for_each<stream_collide_min_blocks<Real, Collision, WallRule>>(
         n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
+}
+
+template <class Real, class Collision, class WallRule, ForceField field>
+void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
+                           Index n_slices)
+{
+    const auto make = [&](auto rule) {
+        return StreamCollideCell<Real, Collision, decltype(rule), field>{
+            lattice.populations(),
+            lattice.next_populations(),
+            lattice.view(in.wall_rule),
+            in.rates,
+            in.body_force[0],
+            in.body_force[1],
+            in.body_force[2],
+            field == ForceField::per_cell ? lattice.force_field() : nullptr};
+    };
+    // After the wall pass the kernel is the same for every rule: one instance of it.
+    if (lattice.wall_stage() == WallStage::separate)
+        launch_cells<Real, Collision, AfterWallPass>(lattice, make(AfterWallPass{}), first_slice,
+                                                     n_slices);
+    else
+        launch_cells<Real, Collision, WallRule>(lattice, make(WallRule{}), first_slice, n_slices);
 }
 
 template <class Real, class Collision>

@@ -260,5 +260,70 @@ t_star_end = 1.0
     EXPECT_EQ(moved, 0u) << "membrane nodes differing between the launches";
 }
 
+TEST(Distributed, TheWallPassGivesTheRulesInTheFusedKernelBitwise)
+{
+    // The pass reads what the pull would read, with the same shift, and runs the same
+    // rule: the populations and the membrane must not differ by a bit. Bouzidi links of
+    // both branches and gaps at a coarse tube wall, the slab ends on 2 and 3 ranks and the
+    // periodic end on one, the capsule's force field, and two mass corrections (steps 64
+    // and 128: the pending shift read by the pass); then bounce-back with MRT.
+    const std::string bouzidi_capsule = R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 3.5
+cells_per_a0 = 4
+wall = "bouzidi"
+[flow]
+Re = 10.0
+pulsation_frequency = 0.5
+pulsation_amplitude = 1.0
+[capsule]
+Ca = 0.2
+initial_radial_position = 0.3
+initial_axial_position = 0.9
+mesh_level = 2
+[run]
+t_star_end = 1.0
+)";
+    const std::string bounce_back_mrt = R"(
+[channel]
+radius_over_a0 = 2.5
+length_over_a0 = 3.0
+cells_per_a0 = 4
+wall = "bounce-back"
+[flow]
+Re = 10.0
+[numerics]
+collision = "mrt"
+[run]
+t_star_end = 1.0
+)";
+    for (const std::string& text : {bouzidi_capsule, bounce_back_mrt}) {
+        const io::Scene scene = io::parse_scene(text, "wall_stage.toml");
+        Simulation<double> fused(scene), separate(scene);
+        separate.fluid().set_wall_stage(lbm::WallStage::separate);
+        for (int s = 0; s < 130; ++s) {
+            fused.advance();
+            separate.advance();
+        }
+        const std::vector<double> f = fused.fluid().slab_populations();
+        const std::vector<double> g = separate.fluid().slab_populations();
+        ASSERT_EQ(f.size(), g.size());
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < f.size(); ++i)
+            differing += f[i] != g[i];
+        EXPECT_EQ(differing, 0u) << "populations differing between the wall stages, "
+                                 << io::to_string(scene.channel.wall);
+        if (!fused.capsule())
+            continue;
+        const std::vector<Vec3> x = fused.capsule()->positions();
+        const std::vector<Vec3> y = separate.capsule()->positions();
+        std::size_t moved = 0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
+        EXPECT_EQ(moved, 0u) << "membrane nodes differing between the wall stages";
+    }
+}
+
 } // namespace
 } // namespace capflow::app

@@ -37,6 +37,7 @@ struct BenchOptions {
     std::string wall = "bouzidi";
     std::string kernel = "specialised"; ///< specialised | generic | both
     std::string cells = "box";          ///< threads launched: box | fluid | both
+    std::string wall_stage = "fused";   ///< wall rules: fused | separate (a pass) | both
     int steps = 100;                    ///< steps per timed repeat
     int repeats = 7;
     int warmup = 20;

@@ -112,6 +112,9 @@ public:
     /// Which threads the fused step launches (bench compares them; the results are the
     /// same bitwise).
     void set_cell_launch(lbm::CellLaunch launch) { m_lattice.set_cell_launch(launch); }
+    /// Where the wall rules run: in the fused step or in a pass before it (bench compares
+    /// them; the results are the same bitwise).
+    void set_wall_stage(lbm::WallStage stage) { m_lattice.set_wall_stage(stage); }
     /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
     Real* force_field() { return m_lattice.force_field(); }
     /// The global slices z_first .. z_first + n_z - 1 (mod nz) outside which the force
@@ -128,6 +131,9 @@ private:
     /// The fused step over those of local slices first_local .. first_local + n_local - 1
     /// that `which` selects.
     void stream_collide(int first_local, int n_local, Slices which = Slices::all);
+    /// Before the fused step, where the wall rules run apart from it: the wall pass over
+    /// the local slices.
+    void wall_pass();
     /// After the local slices: the halo, the swap, the step count and mass correction.
     void finish_step();
 

@@ -38,6 +38,13 @@ StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKin
 std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool with_force_field,
                                 bool generic);
 
+/// The wall pass (WallStage::separate), to run before the fused step of the same slices:
+/// what every cut link of slices first_slice .. first_slice + n_slices - 1 brings in
+/// under `wall`, from populations(), into the lattice's wall_incoming().
+template <class Real>
+void compute_wall_incoming(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
+                           Index n_slices);
+
 /// Density deviation and velocity of every cell at the lattice's current time
 /// (the pull of the stored post-collision values), with the half-force correction.
 /// Solid cells get zeros. Output arrays: rho - 1 and u (SoA x, y, z), n_cells each.

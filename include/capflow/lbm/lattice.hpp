@@ -25,6 +25,12 @@ struct SliceBoundary {
 /// cross-section's fluid nodes (the tube's box is 21 % solid).
 enum class CellLaunch { box, fluid_cells };
 
+/// Where the fused step's wall rules run: in its pull, per boundary cell (fused), or in a
+/// pass over the cut links just before it (separate), whose results the step reads in
+/// place of the reflected populations, so that its warps never diverge. Both give the
+/// same populations bitwise.
+enum class WallStage { fused, separate };
+
 template <class Real>
 class Lattice {
 public:
@@ -57,6 +63,14 @@ public:
     bool has_force_field() const { return !m_force.empty(); }
     CellLaunch cell_launch() const { return m_cell_launch; }
     void set_cell_launch(CellLaunch launch) { m_cell_launch = launch; }
+    WallStage wall_stage() const { return m_wall_stage; }
+    void set_wall_stage(WallStage stage) { m_wall_stage = stage; }
+    /// Cut links of one slice (the same in every slice).
+    Index links_per_slice() const { return static_cast<Index>(m_link_node.size()); }
+    /// Per cut link of the box, slice after slice: what it brings in (the wall pass).
+    Real* wall_incoming() { return m_wall_incoming.data(); }
+    /// The links of a slice in the order the wall pass takes them: q by q.
+    const std::uint32_t* link_pass_order() const { return m_link_pass_order.data(); }
     /// The fluid nodes of the cross-section in ascending order, packed x | y << 16.
     const std::uint32_t* fluid_slice_nodes() const { return m_fluid_nodes.data(); }
     Index n_fluid_slice_nodes() const { return static_cast<Index>(m_fluid_nodes.size()); }
@@ -84,7 +98,12 @@ private:
     DeviceBuffer<Real> m_link_wall_term;
     DeviceBuffer<Real> m_force;
     DeviceBuffer<std::uint32_t> m_fluid_nodes;
+    DeviceBuffer<std::uint32_t> m_link_node;
+    DeviceBuffer<std::uint32_t> m_link_velocity;
+    DeviceBuffer<std::uint32_t> m_link_pass_order;
+    DeviceBuffer<Real> m_wall_incoming;
     CellLaunch m_cell_launch = CellLaunch::box;
+    WallStage m_wall_stage = WallStage::fused;
     double m_density_shift = 0.0;
 };
 

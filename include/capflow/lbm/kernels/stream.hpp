@@ -16,7 +16,9 @@
 #include "capflow/core/config.hpp"
 #include "capflow/lbm/d3q19.hpp"
 
+#include <bit>
 #include <cstdint>
+#include <type_traits>
 
 namespace capflow::lbm {
 
@@ -49,53 +51,68 @@ struct LatticeView {
     /// Added to every population a pull reads: w_q delta of a density shift that the
     /// stored populations do not hold yet (rest, axis, diagonal weights; Lattice).
     Real population_shift[3] = {0, 0, 0};
+    /// The wall pass (wall_link_incoming): per link of a slice, its node and its velocity
+    /// packed as q | (cx + 1) << 5 | (cy + 1) << 7 | (cz + 1) << 9; per link of the box,
+    /// slice after slice, what the link brings in at this step.
+    Index links_per_slice = 0;
+    const std::uint32_t* link_node = nullptr;
+    const std::uint32_t* link_velocity = nullptr;
+    const Real* wall_incoming = nullptr;
     CAPFLOW_HD Real shift(int q) const { return population_shift[q == 0 ? 0 : q <= 6 ? 1 : 2]; }
 };
 
-/// A wall rule returns the population a cut link q brings in, from what the pull has
-/// already read: `reflected` = f*_qbar(x) (read in place of the cut link's source) and
-/// g, whose uncut entries hold their pulled values (g[qbar] = f*_qbar(x + c_q) where
-/// qbar is not cut). Only Bouzidi's s >= 1/2 branch reads one more value, f*_q(x).
+/// A wall rule returns the population a cut link q brings in from `reflected` =
+/// f*_qbar(x) (read in place of the cut link's source) and two values it asks for only
+/// where it needs them: neighbour() = f*_qbar(x + c_q), the value the pull brings in
+/// along qbar where qbar is not cut, and own() = f*_q(x).
 struct BounceBackWall {
-    template <class Real>
-    CAPFLOW_HD static Real incoming(const Real*, const LatticeView<Real>&, Index, Index,
-                                    std::uint32_t, int, Real, Real wall_term, Real reflected,
-                                    const Real (&)[n_velocities])
+    template <class Real, class Neighbour, class Own>
+    CAPFLOW_HD static Real incoming(std::uint32_t, int, Real, Real wall_term, Real reflected,
+                                    const Neighbour&, const Own&)
     {
         return reflected + wall_term;
     }
 };
 
 struct BouzidiWall {
-    template <class Real>
-    CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>& v, Index n, Index cell,
-                                    std::uint32_t mask, int q, Real s, Real wall_term,
-                                    Real reflected, const Real (&g)[n_velocities])
+    template <class Real, class Neighbour, class Own>
+    CAPFLOW_HD static Real incoming(std::uint32_t mask, int q, Real s, Real wall_term,
+                                    Real reflected, const Neighbour& neighbour, const Own& own)
     {
-        const int qb = opposite(q);
         if (s < Real(0.5)) {
-            if ((mask >> qb) & 1u) // x + c_q is outside the channel too
+            if ((mask >> opposite(q)) & 1u) // x + c_q is outside the channel too
                 return reflected + wall_term;
-            return Real(2) * s * reflected + (Real(1) - Real(2) * s) * g[qb] + wall_term;
+            return Real(2) * s * reflected + (Real(1) - Real(2) * s) * neighbour() + wall_term;
         }
         const Real inverse = Real(1) / (Real(2) * s);
-        const Real own = f[q * n + cell] + v.shift(q);
-        return inverse * (reflected + (Real(2) * s - Real(1)) * own + wall_term);
+        return inverse * (reflected + (Real(2) * s - Real(1)) * own() + wall_term);
     }
 };
 
 /// The rule chosen per call from view.wall_rule: part of the "every option" kernel.
 struct RuntimeWallRule {
-    template <class Real>
-    CAPFLOW_HD static Real incoming(const Real* f, const LatticeView<Real>& v, Index n, Index cell,
-                                    std::uint32_t mask, int q, Real s, Real wall_term,
-                                    Real reflected, const Real (&g)[n_velocities])
+    template <class Real, class Neighbour, class Own>
+    CAPFLOW_HD static Real incoming(WallRuleKind rule, std::uint32_t mask, int q, Real s,
+                                    Real wall_term, Real reflected, const Neighbour& neighbour,
+                                    const Own& own)
     {
-        if (v.wall_rule == WallRuleKind::bouzidi)
-            return BouzidiWall::incoming(f, v, n, cell, mask, q, s, wall_term, reflected, g);
-        return BounceBackWall::incoming(f, v, n, cell, mask, q, s, wall_term, reflected, g);
+        if (rule == WallRuleKind::bouzidi)
+            return BouzidiWall::incoming(mask, q, s, wall_term, reflected, neighbour, own);
+        return BounceBackWall::incoming(mask, q, s, wall_term, reflected, neighbour, own);
     }
 };
+
+/// Calls the rule, passing the view's rule kind to the run-time one.
+template <class WallRule, class Real, class Neighbour, class Own>
+CAPFLOW_HD inline Real wall_rule_incoming(const LatticeView<Real>& v, std::uint32_t mask, int q,
+                                          Real s, Real wall_term, Real reflected,
+                                          const Neighbour& neighbour, const Own& own)
+{
+    if constexpr (std::is_same_v<WallRule, RuntimeWallRule>)
+        return WallRule::incoming(v.wall_rule, mask, q, s, wall_term, reflected, neighbour, own);
+    else
+        return WallRule::incoming(mask, q, s, wall_term, reflected, neighbour, own);
+}
 
 /// A cell's coordinates in the box and its node in the slice tables.
 struct CellPlace {
@@ -114,6 +131,55 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
     return {x, y, z, x + static_cast<Index>(nx) * y};
 }
 
+/// The cells x + d of one cell x, for d of unit components, wrapped at the periodic ends.
+///
+/// Cell indices in 32 bits (a rank's lattice holds fewer than 2^32 cells: Lattice checks),
+/// added modulo 2^32: an index is in range once its wrap is added, and a 32-bit index into
+/// a population's array is one multiply-add on the GPU.
+struct Neighbourhood {
+    using Cell32 = std::uint32_t;
+    Cell32 here, nx, n_slice, x_low, x_high, z_low, z_high;
+
+    CAPFLOW_HD Neighbourhood(const LatticeShape& s, Index cell, const CellPlace& p)
+        : here(static_cast<Cell32>(cell)), nx(static_cast<Cell32>(s.nx)),
+          n_slice(static_cast<Cell32>(s.n_slice()))
+    {
+        // Added to x + d where it leaves the box through a periodic end: x for plates
+        // only, z always, at the ring's ends and at the box's (the ghost slices of a rank
+        // are never updated, but the moments of a whole box are taken).
+        const auto n_box = static_cast<Cell32>(s.n_cells());
+        x_low = s.periodic_x && p.x == 0 ? nx : 0;
+        x_high = s.periodic_x && p.x == s.nx - 1 ? Cell32(0) - nx : 0;
+        const auto ring_first = static_cast<Cell32>(s.ring_first);
+        const auto ring_slices = static_cast<Cell32>(s.ring_count > 0 ? s.ring_count : s.nz);
+        const Cell32 ring = ring_slices * n_slice, z = static_cast<Cell32>(p.z);
+        z_low = z == ring_first ? ring : z == 0 ? n_box : 0;
+        z_high = z == ring_first + ring_slices - 1    ? Cell32(0) - ring
+                 : z == static_cast<Cell32>(s.nz) - 1 ? Cell32(0) - n_box
+                                                      : 0;
+    }
+    CAPFLOW_HD Cell32 shifted(int dx, int dy, int dz) const
+    {
+        const Cell32 wrap = (dx < 0   ? x_low
+                             : dx > 0 ? x_high
+                                      : 0) +
+                            (dz < 0   ? z_low
+                             : dz > 0 ? z_high
+                                      : 0);
+        return here + Cell32(dx) + nx * Cell32(dy) + n_slice * Cell32(dz) + wrap;
+    }
+};
+
+/// Set bits of v (the cut links of a node below a velocity).
+CAPFLOW_HD inline int count_bits(std::uint32_t v)
+{
+#if defined(__CUDA_ARCH__)
+    return __popc(v);
+#else
+    return std::popcount(v);
+#endif
+}
+
 /// Gathers the 19 pre-collision populations of a fluid cell at place p.
 ///
 /// One path for every cell: each population is first read from its source cell x - c_q
@@ -122,48 +188,24 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
 /// own, a valid address); then only the cut links of a boundary cell take the wall
 /// rule, from the values in hand. A warp that holds a boundary cell (on the paper's
 /// 80 x 80 cross-section most do: every row of the tube has two) so issues its 18 loads
-/// together, as a warp of bulk cells does, and then diverges only for arithmetic (and
-/// Bouzidi's one load for a wall beyond the half-way point).
+/// together, as a warp of bulk cells does, and then diverges for the rules' arithmetic,
+/// the links' tables and Bouzidi's one load for a wall beyond the half-way point.
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, Real (&g)[n_velocities])
 {
-    const LatticeShape& s = v.shape;
     const Index n = v.n_cells;
-    // Cell indices in 32 bits (a rank's lattice holds fewer than 2^32 cells: Lattice
-    // checks), added modulo 2^32: a source index is in range once its wrap is added, and
-    // a 32-bit index into the population's array is one multiply-add on the GPU.
-    using Cell32 = std::uint32_t;
-    const auto nx = static_cast<Cell32>(s.nx), n_slice = static_cast<Cell32>(s.n_slice());
-    const auto n_box = static_cast<Cell32>(s.n_cells()), here = static_cast<Cell32>(cell);
-    // Added to x + d where it leaves the box through a periodic end: x for plates only,
-    // z always, at the ring's ends and at the box's (the ghost slices of a rank are never
-    // updated, but the moments of a whole box are taken).
-    const Cell32 x_low = s.periodic_x && p.x == 0 ? nx : 0;
-    const Cell32 x_high = s.periodic_x && p.x == s.nx - 1 ? Cell32(0) - nx : 0;
-    const auto ring_first = static_cast<Cell32>(s.ring_first);
-    const auto ring_slices = static_cast<Cell32>(s.ring_count > 0 ? s.ring_count : s.nz);
-    const Cell32 ring = ring_slices * n_slice, z = static_cast<Cell32>(p.z);
-    const Cell32 z_low = z == ring_first ? ring : z == 0 ? n_box : 0;
-    const Cell32 z_high = z == ring_first + ring_slices - 1    ? Cell32(0) - ring
-                          : z == static_cast<Cell32>(s.nz) - 1 ? Cell32(0) - n_box
-                                                               : 0;
-    const auto wrap = [&](int dx, int dz) {
-        return (dx < 0 ? x_low : dx > 0 ? x_high : 0) + (dz < 0 ? z_low : dz > 0 ? z_high : 0);
-    };
-    // x + d for d = (dx, dy, dz) of unit components, wrapped.
-    const auto shifted = [&](int dx, int dy, int dz) {
-        return here + Cell32(dx) + nx * Cell32(dy) + n_slice * Cell32(dz) + wrap(dx, dz);
-    };
+    const Neighbourhood at(v.shape, cell, p);
     const std::uint32_t mask =
         v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
-    g[0] = f[here] + v.shift(0);
+    g[0] = f[at.here] + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = (cut ? (f + opposite(q) * n)[here] : (f + q * n)[shifted(-cx(q), -cy(q), -cz(q))]) +
+        g[q] = (cut ? (f + opposite(q) * n)[at.here]
+                    : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
                v.shift(q);
     }
     if (mask == 0)
@@ -174,8 +216,10 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
         if ((mask >> q) & 1u) {
             // g[q] is overwritten only here, and only cut links are: a rule reads the
             // uncut entries of g, which keep their pulled values.
-            g[q] = WallRule::incoming(f, v, n, cell, mask, q, v.link_fraction[link],
-                                      v.link_wall_term[link], g[q], g);
+            const int qb = opposite(q);
+            g[q] = wall_rule_incoming<WallRule>(
+                v, mask, q, v.link_fraction[link], v.link_wall_term[link], g[q],
+                [&] { return g[qb]; }, [&] { return f[q * n + cell] + v.shift(q); });
             ++link;
         }
     }
@@ -187,6 +231,58 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
                             Real (&g)[n_velocities])
 {
     pull<WallRule>(f, v, cell, locate(v.shape, cell), g);
+}
+
+/// What cut link `link` (of its slice) of box slice z brings in: the wall rule from the
+/// values the pull would have in hand, read from the same addresses with the same shift,
+/// so the result is the pull's bitwise. One thread a link, before the fused step: the
+/// wall pass (WallStage::separate).
+template <class WallRule, class Real>
+CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>& v, Index z,
+                                          Index link)
+{
+    const Index n = v.n_cells, node = v.link_node[link];
+    const std::uint32_t velocity = v.link_velocity[link];
+    const int q = static_cast<int>(velocity & 31u), qb = opposite(q);
+    const int dx = static_cast<int>((velocity >> 5) & 3u) - 1;
+    const int dy = static_cast<int>((velocity >> 7) & 3u) - 1;
+    const int dz = static_cast<int>((velocity >> 9) & 3u) - 1;
+    const auto nx = static_cast<std::uint32_t>(v.shape.nx),
+               node32 = static_cast<std::uint32_t>(node);
+    const std::uint32_t y = node32 / nx;
+    const Index cell = z * v.shape.n_slice() + node;
+    const Neighbourhood at(v.shape, cell, CellPlace{node32 - y * nx, y, z, node});
+    const Real reflected = f[qb * n + cell] + v.shift(qb);
+    return wall_rule_incoming<WallRule>(
+        v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
+        [&] { return f[qb * n + at.shifted(dx, dy, dz)] + v.shift(qb); },
+        [&] { return f[q * n + cell] + v.shift(q); });
+}
+
+/// The pull of the fused step after the wall pass: a cut link reads what the pass left
+/// for it instead of f*_qbar(x), and no rule runs here. Every lane of a warp issues the
+/// same 18 loads and none diverges: the rules' branches, tables and extra loads are all
+/// in the pass, which runs over the cut links alone.
+template <class Real>
+CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
+                                            const CellPlace& p, Real (&g)[n_velocities])
+{
+    const Index n = v.n_cells;
+    const Neighbourhood at(v.shape, cell, p);
+    const bool boundary = v.kind[p.slice_node] == 2;
+    const std::uint32_t mask = boundary ? v.link_mask[p.slice_node] : std::uint32_t{0};
+    // The node's first link in the box: slice after slice, nodes in order within one.
+    const auto first_link =
+        boundary ? static_cast<std::uint32_t>(p.z * v.links_per_slice + v.link_offset[p.slice_node])
+                 : std::uint32_t{0};
+    g[0] = f[at.here] + v.shift(0);
+    CAPFLOW_UNROLL
+    for (int q = 1; q < n_velocities; ++q) {
+        const bool cut = (mask >> q) & 1u;
+        const std::uint32_t below = mask & ((std::uint32_t{1} << q) - 1u);
+        g[q] = cut ? v.wall_incoming[first_link + count_bits(below)]
+                   : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))] + v.shift(q);
+    }
 }
 
 } // namespace capflow::lbm

@@ -4,15 +4,23 @@
 /// Per fluid cell: pull the 19 populations (stream.hpp), add the per-cell force to
 /// the uniform body force where the scene has a force field, collide (collision.hpp),
 /// store into the other buffer at the same cell. Solid cells are skipped: they are
-/// never read through an uncut link. Bytes per fluid-cell update: 2 x 19 x sizeof(Real)
+/// never read through an uncut link. The wall rules run in the pull (WallRule) or,
+/// before the step, in the wall pass (WallRule = AfterWallPass). Bytes per fluid-cell update: 2 x
+/// 19 x sizeof(Real)
 /// (+ the slice tables, which stay in cache, + the cut links of boundary cells).
 
 #include "capflow/lbm/kernels/collision.hpp"
 #include "capflow/lbm/kernels/stream.hpp"
 
+#include <type_traits>
+
 namespace capflow::lbm {
 
 enum class ForceField { none, per_cell };
+
+/// The WallRule of a fused step that runs after the wall pass: its pull takes the cut
+/// links' values from the pass (pull_after_wall_pass) and applies no rule itself.
+struct AfterWallPass {};
 
 template <class Real, class Collision, class WallRule, ForceField field>
 struct StreamCollideCell {
@@ -36,7 +44,10 @@ struct StreamCollideCell {
     CAPFLOW_HD void update(Index cell, const CellPlace& place) const
     {
         Real g[n_velocities];
-        pull<WallRule>(f_in, lattice, cell, place, g);
+        if constexpr (std::is_same_v<WallRule, AfterWallPass>)
+            pull_after_wall_pass(f_in, lattice, cell, place, g);
+        else
+            pull<WallRule>(f_in, lattice, cell, place, g);
         Real gx = fx, gy = fy, gz = fz;
         if constexpr (field == ForceField::per_cell) {
             const Index n = lattice.n_cells;
