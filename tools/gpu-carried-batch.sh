@@ -57,7 +57,7 @@ cat "$work/pull-ceiling.txt" >> "$log"
 # The card's copy rate is the bandwidth limit of the comparison (an H200 may come).
 peak=$(sed -n 's/.*device-to-device copy \([0-9.e+]*\) B\/s.*/\1/p' "$work/pull-ceiling.txt")
 part "solvers side by side: ${solvers[*]}"
-PEAK_BANDWIDTH=${peak:-3.0e12} OUT=$work timeout 200 bash tools/gpu-quick-compare.sh \
+PEAK_BANDWIDTH=${peak:-3.0e12} OUT=$work timeout 300 bash tools/gpu-quick-compare.sh \
   "${solvers[@]}" >> "$log" 2>&1
 part "carried tests"
 OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1

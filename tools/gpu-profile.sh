@@ -2,7 +2,8 @@
 # Where the time goes on the GPU (Nsight Compute): the fused fluid kernel's limiters
 # (speed of light, occupancy, warp stalls, memory workload) on the paper's lattice, and
 # the duration of every kernel of a capsule step (the coupling chain) on the paper's
-# Fig. 5 case. Results in $OUT/ncu-fluid.txt and $OUT/ncu-capsule.txt.
+# Fig. 5 case. Results in $OUT/ncu-fluid-*.txt (with the wall rules in the kernel, and
+# separate: the wall pass and the kernel after it) and $OUT/ncu-capsule.txt.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-profile.sh
 # (CAPFLOW_PREBUILT=1: the carried solver, tools/gpu-build-solver.sh)
 set -uo pipefail
@@ -10,20 +11,25 @@ cd "$(dirname "$0")/.."
 result_dir=${OUT:-out}
 mkdir -p "$result_dir"
 source tools/gpu-build-solver.sh "$result_dir"
-for prec in fp32 fp64; do
-  timeout 120 ncu --clock-control none --kernel-name-base demangled \
-    --kernel-name regex:launch_stream_collide --launch-skip 5 --launch-count 1 \
-    --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
-    --section SchedulerStats --section MemoryWorkloadAnalysis \
-    --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
-    "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
-    --kernel specialised --cells box --precision $prec --steps 4 --repeats 1 --warmup 2 \
-    > "$result_dir/ncu-fluid-$prec.txt" 2>&1
-  echo "=== fluid kernel, $prec"
-  grep -E "dram__bytes|gpu__time_duration|Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
-    "$result_dir/ncu-fluid-$prec.txt" | head -40
+# The fused kernel with the wall rules in it, then the wall pass and the kernel after it.
+for stage in fused separate; do
+  for prec in fp32 fp64; do
+    kernels=launch_stream_collide count=1 name=ncu-fluid-$prec.txt
+    [[ $stage == separate ]] && kernels="launch_stream_collide|wall_pass" count=2 \
+      name=ncu-fluid-separate-$prec.txt
+    timeout 120 ncu --clock-control none --kernel-name-base demangled \
+      --kernel-name "regex:$kernels" --launch-skip 6 --launch-count $count \
+      --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
+      --section SchedulerStats --section MemoryWorkloadAnalysis \
+      --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
+      "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
+      --kernel specialised --cells box --wall-stage $stage --precision $prec --steps 4 \
+      --repeats 1 --warmup 2 > "$result_dir/$name" 2>&1
+    echo "=== fluid kernel, $prec, wall rules $stage"
+    grep -E "^  [^ ].*\(|dram__bytes|gpu__time_duration|Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
+      "$result_dir/$name" | head -60
+  done
 done
-# Every kernel of a few capsule steps, after 20 steps of warm-up, timed one by one.
 timeout 180 ncu --clock-control none --kernel-name-base demangled --launch-skip 600 \
   --launch-count 150 --metrics gpu__time_duration.sum --print-summary per-kernel \
   "$capflow" bench --scene inputs/paper/fig5_ca0.05_A2.toml --steps 2 --repeats 1 --warmup 30 \

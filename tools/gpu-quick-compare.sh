@@ -31,17 +31,22 @@ solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
 for dir in "${solvers[@]}"; do
   echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
-  # The first solver also launches a thread per fluid cell (the box is the default).
-  cells=(--cells box)
-  [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells both)
+  # The first solver also launches a thread per fluid cell (the box is the default) and
+  # runs the wall rules in a pass of their own (--wall-stage, from cb1c4e6 on).
+  cells=(--cells box) stages=(fused)
+  [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells both --wall-stage both) stages=(fused separate)
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
   json=$out/bench-$(cut -c1-7 "$dir/commit").jsonl
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
     --kernel specialised "${cells[@]}" --precision both "${timing[@]}" --peak-bandwidth "$peak" \
     --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
   for prec in fp32 fp64; do
-    "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${timing[@]}" --json "$json" 2>&1 \
-      | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+    for stage in "${stages[@]}"; do
+      stage_option=()
+      [[ ${#stages[@]} -gt 1 ]] && stage_option=(--wall-stage "$stage")
+      "$dir/capflow" bench --scene "$work/fig5_$prec.toml" "${stage_option[@]}" "${timing[@]}" \
+        --json "$json" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+    done
   done
 done
 # The first solver's other collision operators and wall rules on the paper's lattice
@@ -50,14 +55,19 @@ export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 for choice in "bgk bouzidi" "mrt bouzidi" "trt bounce-back" "bgk bounce-back"; do
   read -r collision wall <<< "$choice"
   "${solvers[0]}/capflow" bench --diameter 80 --length 320 --collision "$collision" --wall "$wall" \
-    --kernel specialised --cells box --precision both "${timing[@]}" --peak-bandwidth "$peak" \
-    --json "$out/bench-choices.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+    --kernel specialised --cells box --wall-stage both --precision both "${timing[@]}" \
+    --peak-bandwidth "$peak" --json "$out/bench-choices.jsonl" 2>&1 | grep -E "fp32|fp64" \
+    | tee -a "$log"
 done
-"${solvers[0]}/capflow" bench --scene inputs/paper/fig2_ca0.2.toml "${timing[@]}" \
-  --json "$out/bench-fig2.jsonl" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+for stage in fused separate; do
+  "${solvers[0]}/capflow" bench --scene inputs/paper/fig2_ca0.2.toml --wall-stage $stage \
+    "${timing[@]}" --json "$out/bench-fig2.jsonl" 2>&1 \
+    | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+done
 # The large lattice (51.5 M fluid cells) with the first solver only.
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
-  --kernel specialised --cells both --precision both --steps 100 --repeats 5 --warmup 20 \
+  --kernel specialised --cells both --wall-stage both --precision both --steps 100 --repeats 5 \
+  --warmup 20 \
   --peak-bandwidth "$peak" --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"
 "${solvers[0]}/capflow" run .carry/reference/capsule_short.toml --out "$work/capsule-gpu" > /dev/null
