@@ -160,9 +160,10 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
     const int nl = m_slabs.local_count();
-    wall_pass();
-    // The coupling reads the populations of this step: everything queued so far.
+    // The coupling reads the populations of this step: everything queued so far. The
+    // wall pass writes only its own array, so the coupling need not wait for it.
     m_fluid_ready.record();
+    wall_pass();
     // On several ranks the faces go first and travel while the interior and the coupling
     // run, unless the capsule forces a face: then the halo waits for the coupling.
     const bool faces_first = m_slabs.n_ranks > 1 && !slice_forced(1) && !slice_forced(nl);
