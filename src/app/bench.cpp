@@ -141,7 +141,25 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     };
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
+    // The coupled steps first, both layouts and the default once more, while the capsule
+    // is in the state the scene's flow gives it: the stages timed alone below advance the
+    // capsule in a frozen flow (or the flow without it) and leave it elsewhere and
+    // otherwise deformed, and the cost of spreading depends on how close its nodes lie.
+    using ibm::CouplingLayout;
+    const CouplingLayout other = ibm::default_coupling_layout == CouplingLayout::per_node
+                                     ? CouplingLayout::per_stencil_cell
+                                     : CouplingLayout::per_node;
+    const auto slot = [](CouplingLayout l) {
+        return l == CouplingLayout::per_node ? 0 : 1;
+    };
     const double step = slowest(median_per_step(o, [&] { sim.advance(); }));
+    double step_in[2] = {step, step}, step_again = step;
+    if (sim.capsule()) {
+        sim.capsule()->set_coupling_layout(other);
+        step_in[slot(other)] = slowest(median_per_step(o, [&] { sim.advance(); }));
+        sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
+        step_again = slowest(median_per_step(o, [&] { sim.advance(); }));
+    }
     // The same step with the coupling queued before the fluid, not beside it.
     const double sequential =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.advance_in_sequence(); })) : step;
@@ -149,18 +167,9 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     const double capsule =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
                       : 0.0;
-    // The coupling in each layout, the default's being the step above (docs/performance.md).
-    using ibm::CouplingLayout;
-    double step_in[2] = {step, step}, capsule_in[2] = {capsule, capsule};
-    const auto slot = [](CouplingLayout l) {
-        return l == CouplingLayout::per_node ? 0 : 1;
-    };
-    const CouplingLayout other = ibm::default_coupling_layout == CouplingLayout::per_node
-                                     ? CouplingLayout::per_stencil_cell
-                                     : CouplingLayout::per_node;
+    double capsule_in[2] = {capsule, capsule};
     if (sim.capsule()) {
         sim.capsule()->set_coupling_layout(other);
-        step_in[slot(other)] = slowest(median_per_step(o, [&] { sim.advance(); }));
         capsule_in[slot(other)] =
             slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }));
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
@@ -187,6 +196,10 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
         fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f})\n",
                    fmt::format("full step, {}", ibm::to_string(other)), 1e3 * step_in[slot(other)],
                    step_in[slot(other)] / fluid);
+        fmt::print(shown,
+                   "{:<28} {:>12.4f}   (the first full step's layout, timed after the "
+                   "other: the order's effect)\n",
+                   "full step again", 1e3 * step_again);
         fmt::print(shown, "{:<28} {:>12.4f}\n", fmt::format("capsule, {}", ibm::to_string(other)),
                    1e3 * capsule_in[slot(other)]);
     }
@@ -219,13 +232,13 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
                              "\"coupling_layout\": \"{}\", \"wall_stage\": \"{}\", "
                              "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
-                             "\"step_per_stencil_cell_s\": {:.6e}, "
+                             "\"step_per_stencil_cell_s\": {:.6e}, \"step_again_s\": {:.6e}, "
                              "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
                              capsule, halo, sim.fluid().halo_bytes(), mlups,
                              ibm::to_string(ibm::default_coupling_layout), o.wall_stage, step_in[0],
-                             capsule_in[0], step_in[1], capsule_in[1]);
+                             capsule_in[0], step_in[1], step_again, capsule_in[1]);
     if (baseline) {
         BenchKey key{{"device", device},
                      {"scene", scene.name},

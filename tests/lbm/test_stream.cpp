@@ -131,11 +131,12 @@ TEST(Pull, PendingDensityShiftEqualsShiftedPopulationsBitwise)
 
 TEST(Pull, WrapsInZAtTheRingsEndsAndAtTheBoxs)
 {
-    // A rank's box of 6 slices whose ring is slices 1 .. 4 (one slab, ghosts 0 and 5):
-    // the pull at slice 1 takes its up-going populations from slice 4, at slice 4 its
-    // down-going ones from slice 1; a ghost slice still wraps at the box's ends.
-    constexpr Index side = 2, slices = 6;
-    LatticeShape shape{side, side, slices, true, 1, 4};
+    // A rank's box of 6 slices of 3 x 3 whose ring is slices 1 .. 4 (one slab, ghosts 0
+    // and 5): the pull at slice 1 takes its up-going populations from slice 4, at slice 4
+    // its down-going ones from slice 1; a ghost slice still wraps at the box's ends. The
+    // middle node pulls from its own cross-section only: every address stays in the box.
+    constexpr Index side = 3, slices = 6, node = 1 + side * 1;
+    LatticeShape shape{side, side, slices, false, 1, 4};
     const std::vector<std::uint8_t> kind(side * side, 1);
     const std::vector<std::uint32_t> mask(side * side, 0);
     const std::vector<std::int32_t> offset(side * side, 0);
@@ -143,11 +144,11 @@ TEST(Pull, WrapsInZAtTheRingsEndsAndAtTheBoxs)
     std::vector<double> f(static_cast<std::size_t>(n_velocities * n));
     for (Index i = 0; i < n_velocities * n; ++i)
         f[static_cast<std::size_t>(i)] = static_cast<double>(i); // q * n + cell
-    const LatticeView<double> view{shape,         n,       kind.data(), mask.data(),
-                                   offset.data(), nullptr, nullptr,     WallRuleKind::bounce_back};
+    const LatticeView<double> view{shape, n, kind.data(), mask.data(), offset.data(), nullptr,
+                                   nullptr, WallRuleKind::bounce_back};
     const auto source_slice = [&](Index z, int q) {
         double g[n_velocities];
-        pull<BounceBackWall>(f.data(), view, z * side * side, g);
+        pull<BounceBackWall>(f.data(), view, z * side * side + node, g);
         return (static_cast<Index>(g[q]) - q * n) / (side * side);
     };
     const int up = 5, down = 6; // c = (0, 0, +1) and (0, 0, -1)

@@ -19,18 +19,25 @@
 namespace capflow::ibm {
 
 /// How a coupling kernel divides its work over threads. per_node: a node's whole
-/// stencil in one loop, its weights computed once per dimension. per_stencil_cell: a
-/// group of group_lanes threads per node, each taking two of the 64 cells of the stencil
-/// box. per_node is the default on both backends: on the CPU it costs 2.3x less, and on
-/// the H100 (docs/performance.md, tenth session) its chain is shorter too (0.073 against
-/// 0.089 ms for the Fig. 5 capsule in fp32) and, on ~10 of 132 multiprocessors, runs
-/// beside the unforced fluid slices instead of taking the card from them: the step is
-/// 12 % (fp32) and 7 % (fp64) faster per node. Interpolated velocities differ between
-/// the two by the order of the sum (round-off); spread forces are bitwise the same
-/// (integer sums). `capflow bench --scene` times both.
+/// stencil in one loop, its weights computed once per dimension (the CPU's choice: it
+/// costs 2.3x less there). per_stencil_cell: a group of group_lanes threads per node,
+/// each taking two of the 64 cells of the stencil box (the GPU's). On the GPU a warp of
+/// per-node threads holds 32 neighbouring nodes, whose stencils share cells: their
+/// spreading atomics meet on the same addresses in the same instruction and are
+/// serialised, while the 32 threads of a stencil-cell group add to 32 different cells.
+/// Measured (docs/performance.md, eleventh session, H200, Fig. 5 capsule, fp32): the step
+/// per node 0.297 ms against 0.198 per stencil cell, each timed first from the coupled
+/// state; the tenth session's opposite result timed per node second, after the stages
+/// timed alone had moved and deformed the capsule in a frozen flow. Interpolated
+/// velocities differ between the two by the order of the sum (round-off); spread forces
+/// are bitwise the same (integer sums). `capflow bench --scene` times both.
 enum class CouplingLayout { per_node, per_stencil_cell };
 
+#if defined(CAPFLOW_USE_CUDA)
+inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_stencil_cell;
+#else
 inline constexpr CouplingLayout default_coupling_layout = CouplingLayout::per_node;
+#endif
 
 inline const char* to_string(CouplingLayout layout)
 {
