@@ -144,8 +144,8 @@ TEST(Pull, WrapsInZAtTheRingsEndsAndAtTheBoxs)
     std::vector<double> f(static_cast<std::size_t>(n_velocities * n));
     for (Index i = 0; i < n_velocities * n; ++i)
         f[static_cast<std::size_t>(i)] = static_cast<double>(i); // q * n + cell
-    const LatticeView<double> view{shape, n, kind.data(), mask.data(), offset.data(), nullptr,
-                                   nullptr, WallRuleKind::bounce_back};
+    const LatticeView<double> view{shape,         n,       kind.data(), mask.data(),
+                                   offset.data(), nullptr, nullptr,     WallRuleKind::bounce_back};
     const auto source_slice = [&](Index z, int q) {
         double g[n_velocities];
         pull<BounceBackWall>(f.data(), view, z * side * side + node, g);
