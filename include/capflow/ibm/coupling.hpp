@@ -27,8 +27,9 @@ namespace capflow::ibm {
 /// serialised, while the 32 threads of a stencil-cell group add to 32 different cells.
 /// Measured (docs/performance.md, eleventh session, H200, Fig. 5 capsule, fp32): the step
 /// per node 0.297 ms against 0.198 per stencil cell, each timed first from the coupled
-/// state; the tenth session's opposite result timed per node second, after the stages
-/// timed alone had moved and deformed the capsule in a frozen flow. Interpolated
+/// state (two binaries, the same coupling code); the tenth session's opposite result
+/// timed per node second, after the stages timed alone had moved and deformed the capsule
+/// in a frozen flow. Interpolated
 /// velocities differ between the two by the order of the sum (round-off); spread forces
 /// are bitwise the same (integer sums). `capflow bench --scene` times both.
 enum class CouplingLayout { per_node, per_stencil_cell };
