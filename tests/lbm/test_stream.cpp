@@ -109,6 +109,38 @@ TEST(Pull, CutLinksTakeBouzidisInterpolationInEachBranch)
         EXPECT_EQ(g[q], h[q]) << "q = " << q;
 }
 
+TEST(Pull, TheWallPassBringsInWhatThePullsRulesDoBitwise)
+{
+    // wall_link_incoming per cut link (both Bouzidi branches, the gap of 7 and 8, with a
+    // pending shift) against the pull's own rule; then the pull after the pass reads them.
+    Fixture fx;
+    LatticeView<double> view = fx.view(WallRuleKind::bouzidi);
+    for (int q : {0, 1, 7})
+        view.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = weight(q) * 2.5e-4;
+    std::vector<std::uint32_t> node, velocity;
+    for (const int q : cut_q) {
+        node.push_back(static_cast<std::uint32_t>(middle_node));
+        velocity.push_back(
+            static_cast<std::uint32_t>(q | (cx(q) + 1) << 5 | (cy(q) + 1) << 7 | (cz(q) + 1) << 9));
+    }
+    view.links_per_slice = 4;
+    view.link_node = node.data();
+    view.link_velocity = velocity.data();
+    double g[n_velocities];
+    pull<BouzidiWall>(fx.f.data(), view, middle_cell, g);
+    std::vector<double> incoming(4 * n_side, -1.0); // 4 links a slice, the middle slice's
+    for (Index l = 0; l < 4; ++l) {
+        incoming[static_cast<std::size_t>(4 + l)] =
+            wall_link_incoming<BouzidiWall>(fx.f.data(), view, 1, l);
+        EXPECT_EQ(incoming[static_cast<std::size_t>(4 + l)], g[cut_q[l]]) << "q = " << cut_q[l];
+    }
+    view.wall_incoming = incoming.data();
+    double h[n_velocities];
+    pull_after_wall_pass(fx.f.data(), view, middle_cell, locate(fx.shape, middle_cell), h);
+    for (int q = 0; q < n_velocities; ++q)
+        EXPECT_EQ(h[q], g[q]) << "q = " << q;
+}
+
 TEST(Pull, PendingDensityShiftEqualsShiftedPopulationsBitwise)
 {
     // A shift read in the pull (Lattice::shift_density) must leave the state where a pass
