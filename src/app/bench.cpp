@@ -243,10 +243,8 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
         BenchKey key{{"device", device},
                      {"scene", scene.name},
                      {"precision", io::to_string(scene.numerics.precision)},
-                     {"ranks", std::to_string(comm.size())}};
-        // Baselines older than the wall pass hold fused results only.
-        if (o.wall_stage == "separate")
-            key.emplace_back("wall_stage", o.wall_stage);
+                     {"ranks", std::to_string(comm.size())},
+                     {"wall_stage", o.wall_stage}};
         baseline->compare(key, "step_s", step, false, shown);
     }
     return baseline && baseline->n_regressions() > 0 ? exit_regression : exit_done;
@@ -345,10 +343,8 @@ int bench(const BenchOptions& o, std::ostream& out)
                                      {"wall", o.wall},
                                      {"kernel", r.kernel},
                                      {"launch", r.launch},
-                                     {"precision", r.precision}};
-                        // Baselines older than the wall pass hold fused results only.
-                        if (stage == lbm::WallStage::separate)
-                            key.emplace_back("wall_stage", r.wall_stage);
+                                     {"precision", r.precision},
+                                     {"wall_stage", r.wall_stage}};
                         check->compare(key, "mlups", r.mlups, true, out);
                     }
                 }

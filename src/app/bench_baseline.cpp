@@ -87,16 +87,31 @@ BenchBaseline::BenchBaseline(const std::string& path, double tolerance) : m_tole
             m_records.push_back(parse_bench_record(line));
 }
 
+namespace {
+
+/// Fields that `bench --json` gained later, with the value a record written before
+/// stands for: such a record still matches a key of that value.
+const std::map<std::string, std::string> value_of_older_records = {{"wall_stage", "fused"}};
+
+bool field_matches(const BenchRecord& r, const std::string& field, const std::string& value)
+{
+    const auto it = r.find(field);
+    if (it != r.end())
+        return it->second == value;
+    const auto implied = value_of_older_records.find(field);
+    return implied != value_of_older_records.end() && implied->second == value;
+}
+
+} // namespace
+
 bool BenchBaseline::compare(const BenchKey& key, const std::string& metric, double measured,
                             bool higher_is_better, std::ostream& out)
 {
     const BenchRecord* match = nullptr;
     for (const BenchRecord& r : m_records) {
         bool same = r.count(metric) > 0;
-        for (const auto& [field, value] : key) {
-            const auto it = r.find(field);
-            same = same && it != r.end() && it->second == value;
-        }
+        for (const auto& [field, value] : key)
+            same = same && field_matches(r, field, value);
         if (same) {
             match = &r;
             break;

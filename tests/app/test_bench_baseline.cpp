@@ -83,6 +83,25 @@ TEST(BenchBaseline, AnotherCardOrConfigurationHasNoBaselineAndPasses)
     EXPECT_NE(log.str().find("no baseline entry"), std::string::npos);
 }
 
+TEST(BenchBaseline, ARecordOlderThanTheWallStageStandsForTheRulesInTheKernel)
+{
+    // The baseline's records predate "wall_stage": they match "fused" and only "fused",
+    // and a newer record of the separate stage is matched by its own value.
+    const std::string path = write_baseline();
+    std::ofstream(path, std::ios::app)
+        << "{\"device\": \"NVIDIA H100 80GB HBM3\", \"diameter\": 80, \"kernel\": "
+           "\"specialised\", \"precision\": \"fp32\", \"wall_stage\": \"separate\", "
+           "\"mlups\": 12000.00}\n";
+    BenchBaseline baseline(path, 0.05);
+    std::ostringstream log;
+    BenchKey fused = h100_key, separate = h100_key;
+    fused.emplace_back("wall_stage", "fused");
+    separate.emplace_back("wall_stage", "separate");
+    EXPECT_FALSE(baseline.compare(fused, "mlups", 12500.0, true, log));   // against 18,000
+    EXPECT_TRUE(baseline.compare(separate, "mlups", 12500.0, true, log)); // against 12,000
+    EXPECT_FALSE(baseline.compare(separate, "mlups", 11000.0, true, log));
+}
+
 TEST(BenchBaseline, AMissingFileOrBadToleranceNamesTheOption)
 {
     EXPECT_THROW(BenchBaseline("/nonexistent/baseline.jsonl", 0.05), capflow::InputError);
