@@ -214,60 +214,9 @@ t_star_end = 1.0
     EXPECT_GT(lost, 0u) << "the force was read outside the forced slices";
 }
 
-TEST(Distributed, OneThreadPerFluidCellGivesTheBoxLaunchBitwise)
-{
-    // The two launches run the same cell update on the same cells: the fluid-cell list
-    // must cover every fluid cell of each slab (uneven slabs on 2 and 3 ranks), place
-    // each at its own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts),
-    // and, with a capsule, read the force field in the forced slices only. 120 steps
-    // move the capsule's reach by a slice at least, so the forced range changes.
-    const io::Scene scene = io::parse_scene(R"(
-[channel]
-radius_over_a0 = 2.5
-length_over_a0 = 3.5
-cells_per_a0 = 4
-wall = "bouzidi"
-[flow]
-Re = 10.0
-pulsation_frequency = 0.5
-pulsation_amplitude = 1.0
-[capsule]
-Ca = 0.2
-initial_radial_position = 0.3
-initial_axial_position = 0.9
-mesh_level = 2
-[run]
-t_star_end = 1.0
-)",
-                                            "launch.toml");
-    Simulation<double> box(scene), fluid_cells(scene);
-    fluid_cells.fluid().set_cell_launch(lbm::CellLaunch::fluid_cells);
-    for (int s = 0; s < 120; ++s) {
-        box.advance();
-        fluid_cells.advance();
-    }
-    const std::vector<double> f = box.fluid().slab_populations();
-    const std::vector<double> g = fluid_cells.fluid().slab_populations();
-    ASSERT_EQ(f.size(), g.size());
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < f.size(); ++i)
-        differing += f[i] != g[i];
-    EXPECT_EQ(differing, 0u) << "populations differing between the launches";
-    const std::vector<Vec3> x = box.capsule()->positions(), y = fluid_cells.capsule()->positions();
-    std::size_t moved = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
-    EXPECT_EQ(moved, 0u) << "membrane nodes differing between the launches";
-}
-
-TEST(Distributed, TheWallPassGivesTheRulesInTheFusedKernelBitwise)
-{
-    // The pass reads what the pull would read, with the same shift, and runs the same
-    // rule: the populations and the membrane must not differ by a bit. Bouzidi links of
-    // both branches and gaps at a coarse tube wall, the slab ends on 2 and 3 ranks and the
-    // periodic end on one, the capsule's force field, and two mass corrections (steps 64
-    // and 128: the pending shift read by the pass); then bounce-back with MRT.
-    const std::string bouzidi_capsule = R"(
+/// A coarse pulsatile tube with Bouzidi walls and a capsule: the launch and wall-stage
+/// variants are compared on it.
+const char* const coarse_capsule_tube = R"(
 [channel]
 radius_over_a0 = 2.5
 length_over_a0 = 3.5
@@ -285,6 +234,51 @@ mesh_level = 2
 [run]
 t_star_end = 1.0
 )";
+
+/// Whether two runs hold the same populations and membrane nodes, bit for bit.
+void expect_same_state(const Simulation<double>& a, const Simulation<double>& b,
+                       const std::string& between)
+{
+    const std::vector<double> f = a.fluid().slab_populations();
+    const std::vector<double> g = b.fluid().slab_populations();
+    ASSERT_EQ(f.size(), g.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        differing += f[i] != g[i];
+    EXPECT_EQ(differing, 0u) << "populations differing between " << between;
+    if (!a.capsule())
+        return;
+    const std::vector<Vec3> x = a.capsule()->positions(), y = b.capsule()->positions();
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
+    EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
+}
+
+TEST(Distributed, OneThreadPerFluidCellGivesTheBoxLaunchBitwise)
+{
+    // The two launches run the same cell update on the same cells: the fluid-cell list
+    // must cover every fluid cell of each slab (uneven slabs on 2 and 3 ranks), place
+    // each at its own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts),
+    // and, with a capsule, read the force field in the forced slices only. 120 steps
+    // move the capsule's reach by a slice at least, so the forced range changes.
+    const io::Scene scene = io::parse_scene(coarse_capsule_tube, "launch.toml");
+    Simulation<double> box(scene), fluid_cells(scene);
+    fluid_cells.fluid().set_cell_launch(lbm::CellLaunch::fluid_cells);
+    for (int s = 0; s < 120; ++s) {
+        box.advance();
+        fluid_cells.advance();
+    }
+    expect_same_state(box, fluid_cells, "the launches");
+}
+
+TEST(Distributed, TheWallPassGivesTheRulesInTheFusedKernelBitwise)
+{
+    // The pass reads what the pull would read, with the same shift, and runs the same
+    // rule: the populations and the membrane must not differ by a bit. Bouzidi links of
+    // both branches and gaps at a coarse tube wall, the slab ends on 2 and 3 ranks and the
+    // periodic end on one, the capsule's force field, and two mass corrections (steps 64
+    // and 128: the pending shift read by the pass); then bounce-back with MRT.
     const std::string bounce_back_mrt = R"(
 [channel]
 radius_over_a0 = 2.5
@@ -298,7 +292,7 @@ collision = "mrt"
 [run]
 t_star_end = 1.0
 )";
-    for (const std::string& text : {bouzidi_capsule, bounce_back_mrt}) {
+    for (const std::string& text : {std::string(coarse_capsule_tube), bounce_back_mrt}) {
         const io::Scene scene = io::parse_scene(text, "wall_stage.toml");
         Simulation<double> fused(scene), separate(scene);
         separate.fluid().set_wall_stage(lbm::WallStage::separate);
@@ -306,22 +300,8 @@ t_star_end = 1.0
             fused.advance();
             separate.advance();
         }
-        const std::vector<double> f = fused.fluid().slab_populations();
-        const std::vector<double> g = separate.fluid().slab_populations();
-        ASSERT_EQ(f.size(), g.size());
-        std::size_t differing = 0;
-        for (std::size_t i = 0; i < f.size(); ++i)
-            differing += f[i] != g[i];
-        EXPECT_EQ(differing, 0u) << "populations differing between the wall stages, "
-                                 << io::to_string(scene.channel.wall);
-        if (!fused.capsule())
-            continue;
-        const std::vector<Vec3> x = fused.capsule()->positions();
-        const std::vector<Vec3> y = separate.capsule()->positions();
-        std::size_t moved = 0;
-        for (std::size_t i = 0; i < x.size(); ++i)
-            moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
-        EXPECT_EQ(moved, 0u) << "membrane nodes differing between the wall stages";
+        expect_same_state(fused, separate,
+                          "the wall stages, " + io::to_string(scene.channel.wall) + " walls");
     }
 }
 
