@@ -64,6 +64,29 @@ LinkTables link_tables(const SliceBoundary& b)
     return t;
 }
 
+/// Per slice node, the sectors it fills (LatticeView::sector_fill): bit p set where the
+/// node is solid and, with the slice's first cell p populations past a sector's start,
+/// its sector holds a fluid node. A sector that runs past the slice's ends holds nodes of
+/// the slice before or after it, whose kinds are the same (the channel is z-invariant).
+std::vector<std::uint8_t> sector_fill_masks(const SliceBoundary& b, std::uint32_t per_sector)
+{
+    const auto n_slice = static_cast<std::int64_t>(b.kind.size());
+    std::vector<std::uint8_t> fill(b.kind.size(), 0);
+    for (std::int64_t node = 0; node < n_slice; ++node) {
+        if (b.kind[static_cast<std::size_t>(node)] != 0)
+            continue;
+        for (std::uint32_t phase = 0; phase < per_sector; ++phase) {
+            const std::int64_t first = node - (node + phase) % per_sector;
+            for (std::int64_t k = 0; k < per_sector; ++k) {
+                const std::int64_t other = ((first + k) % n_slice + n_slice) % n_slice;
+                if (b.kind[static_cast<std::size_t>(other)] != 0)
+                    fill[static_cast<std::size_t>(node)] |= static_cast<std::uint8_t>(1u << phase);
+            }
+        }
+    }
+    return fill;
+}
+
 template <class Real>
 std::vector<Real> to_real(const std::vector<double>& values)
 {
@@ -94,6 +117,8 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
     m_link_node = DeviceBuffer<std::uint32_t>(links.node);
     m_link_velocity = DeviceBuffer<std::uint32_t>(links.velocity);
     m_link_pass_order = DeviceBuffer<std::uint32_t>(links.pass_order);
+    m_sector_fill =
+        DeviceBuffer<std::uint8_t>(sector_fill_masks(boundary, sector_populations<Real>));
     m_wall_incoming = DeviceBuffer<Real>(links.node.size() * static_cast<std::size_t>(shape.nz));
     const auto n = static_cast<std::size_t>(shape.n_cells());
     m_f[0] = DeviceBuffer<Real>(n_velocities * n);
@@ -120,6 +145,11 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     v.link_node = m_link_node.data();
     v.link_velocity = m_link_velocity.data();
     v.wall_incoming = m_wall_incoming.data();
+    // n_cells < 2^32 (the constructor checks).
+    constexpr std::uint32_t per_sector = sector_populations<Real>;
+    v.sector_fill = m_sector_fill.data();
+    v.cells_phase = static_cast<std::uint32_t>(m_shape.n_cells()) % per_sector;
+    v.slice_phase = static_cast<std::uint32_t>(m_shape.n_slice()) % per_sector;
     for (int q : {0, 1, 7}) // one velocity of each weight class
         v.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = population_shift(q);
     return v;

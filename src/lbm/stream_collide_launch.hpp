@@ -16,7 +16,8 @@ namespace capflow::lbm::detail {
 /// With the wall rules in the pull, BGK and TRT: 4 in fp32 (at most 64 registers; the
 /// kernels use 62-64, 32 warps resident, 18 loads each in flight), 2 in fp64 (at most 128;
 /// they use 117-124); after the wall pass the pull holds no rule and they fit one block
-/// more without a spill (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64). MRT, and the
+/// more (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64; the fp32 TRT kernel with a
+/// force field spills 4 bytes to L1 since the solid cells fill sectors). MRT, and the
 /// generic kernel that may run it, hold the 19 moments beside the 19 populations: 3 in
 /// fp32 (80 registers, 4-16 bytes spilled to L1) and 1 in fp64 (about 164, none spilled),
 /// with or without the pass (one block more spills 64-220 bytes).

@@ -102,6 +102,7 @@ private:
     DeviceBuffer<std::uint32_t> m_link_velocity;
     DeviceBuffer<std::uint32_t> m_link_pass_order;
     DeviceBuffer<Real> m_wall_incoming;
+    DeviceBuffer<std::uint8_t> m_sector_fill;
     CellLaunch m_cell_launch = CellLaunch::box;
     WallStage m_wall_stage = WallStage::fused;
     double m_density_shift = 0.0;

@@ -37,6 +37,12 @@ struct LatticeShape {
 
 enum class WallRuleKind : int { bounce_back = 0, bouzidi = 1 };
 
+/// Populations per 32-byte sector, the unit in which a GPU's L2 cache writes to its memory:
+/// a sector that a kernel writes only in part is read from memory before it is written
+/// back (its ECC covers the whole sector), so a partial write costs a sector's read.
+template <class Real>
+inline constexpr std::uint32_t sector_populations = 32 / sizeof(Real);
+
 /// Non-owning view of the lattice's static data, captured by value in kernels.
 template <class Real>
 struct LatticeView {
@@ -58,6 +64,13 @@ struct LatticeView {
     const std::uint32_t* link_node = nullptr;
     const std::uint32_t* link_velocity = nullptr;
     const Real* wall_incoming = nullptr;
+    /// The sectors that solid cells fill (StreamCollideCell): per slice node, bit p set
+    /// where the node is solid and shares its sector with a fluid node when the slice's
+    /// first cell lies p populations past a sector's start; p = (q cells_phase + z
+    /// slice_phase) mod sector_populations for population q of slice z, the two phases
+    /// being n_cells and n_slice modulo sector_populations (the arrays start on a sector).
+    const std::uint8_t* sector_fill = nullptr;
+    std::uint32_t cells_phase = 0, slice_phase = 0;
     CAPFLOW_HD Real shift(int q) const { return population_shift[q == 0 ? 0 : q <= 6 ? 1 : 2]; }
 };
 

@@ -3,10 +3,10 @@
 ///
 /// Per fluid cell: pull the 19 populations (stream.hpp), add the per-cell force to
 /// the uniform body force where the scene has a force field, collide (collision.hpp),
-/// store into the other buffer at the same cell. Solid cells are skipped: they are
-/// never read through an uncut link. The wall rules run in the pull (WallRule) or,
-/// before the step, in the wall pass (WallRule = AfterWallPass). Bytes per fluid-cell update: 2 x
-/// 19 x sizeof(Real)
+/// store into the other buffer at the same cell. Solid cells are never read through an
+/// uncut link; they write only where they share a 32-byte sector with fluid cells. The wall rules
+/// run in the pull (WallRule) or, before the step, in the wall pass (WallRule = AfterWallPass).
+/// Bytes per fluid-cell update: 2 x 19 x sizeof(Real)
 /// (+ the slice tables, which stay in cache, + the cut links of boundary cells).
 
 #include "capflow/lbm/kernels/collision.hpp"
@@ -31,13 +31,38 @@ struct StreamCollideCell {
     Real fx, fy, fz;
     const Real* force; ///< SoA force field (x, y, z), or null when field == none
 
-    /// A cell of the box: solid cells return at once.
+    /// A cell of the box: solid cells only fill the sectors they share with fluid cells.
     CAPFLOW_HD void operator()(Index cell) const
     {
         const CellPlace place = locate(lattice.shape, cell);
-        if (lattice.kind[place.slice_node] == 0)
+        if (lattice.kind[place.slice_node] == 0) {
+            fill_shared_sectors(cell, place);
             return;
+        }
         update(cell, place);
+    }
+
+    /// Writes the rest state (0: populations are shifted, g = f - w) into the populations
+    /// of a solid cell whose sector also holds fluid cells, so that the step writes whole
+    /// sectors only: a partial one would cost the card a read of it (sector_populations).
+    /// Nothing reads a solid cell's populations (its links to fluid cells are cut), so
+    /// the value is never used; 0 keeps checkpoints free of stale values.
+    CAPFLOW_HD void fill_shared_sectors(Index cell, const CellPlace& place) const
+    {
+        const std::uint32_t fill = lattice.sector_fill[place.slice_node];
+        if (fill == 0)
+            return;
+        constexpr std::uint32_t phase_mask = sector_populations<Real> - 1;
+        const Index n = lattice.n_cells;
+        const auto here = static_cast<std::uint32_t>(cell);
+        const std::uint32_t slice_phase = static_cast<std::uint32_t>(place.z) * lattice.slice_phase;
+        CAPFLOW_UNROLL
+        for (int q = 0; q < n_velocities; ++q) {
+            const std::uint32_t phase =
+                (static_cast<std::uint32_t>(q) * lattice.cells_phase + slice_phase) & phase_mask;
+            if ((fill >> phase) & 1u)
+                (f_out + q * n)[here] = Real(0);
+        }
     }
 
     /// A fluid cell at a known place.
