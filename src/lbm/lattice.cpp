@@ -24,8 +24,10 @@ std::vector<Real> wall_terms(const SliceBoundary& b)
     return terms;
 }
 
-/// The fluid nodes (kind != 0) of the cross-section, packed x | y << 16.
-std::vector<std::uint32_t> packed_fluid_nodes(const LatticeShape& shape, const SliceBoundary& b)
+/// The fluid nodes (kind != 0) of the cross-section and the solid ones that fill sectors
+/// (fill != 0), packed x | y << 16.
+std::vector<std::uint32_t> packed_launched_nodes(const LatticeShape& shape, const SliceBoundary& b,
+                                                 const std::vector<std::uint8_t>& fill)
 {
     if (shape.nx > 0xffff || shape.ny > 0xffff)
         throw Error("the lattice cross-section is " + std::to_string(shape.nx) + " x " +
@@ -33,7 +35,8 @@ std::vector<std::uint32_t> packed_fluid_nodes(const LatticeShape& shape, const S
     std::vector<std::uint32_t> nodes;
     for (Index y = 0; y < shape.ny; ++y)
         for (Index x = 0; x < shape.nx; ++x)
-            if (b.kind[static_cast<std::size_t>(x + shape.nx * y)] != 0)
+            if (const auto s = static_cast<std::size_t>(x + shape.nx * y);
+                b.kind[s] != 0 || fill[s] != 0)
                 nodes.push_back(static_cast<std::uint32_t>(x | (y << 16)));
     return nodes;
 }
@@ -110,15 +113,17 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                     " cells on one rank, at most 2^32 - 1 are allowed: lower "
                     "channel.cells_per_a0, channel.radius_over_a0 or channel.length_over_a0, "
                     "or run on more ranks");
-    m_fluid_nodes = DeviceBuffer<std::uint32_t>(packed_fluid_nodes(shape, boundary));
+    const std::vector<std::uint8_t> sector_fill =
+        sector_fill_masks(boundary, sector_populations<Real>);
+    m_sector_fill = DeviceBuffer<std::uint8_t>(sector_fill);
+    m_launched_nodes =
+        DeviceBuffer<std::uint32_t>(packed_launched_nodes(shape, boundary, sector_fill));
     const LinkTables links = link_tables(boundary);
     if (links.node.size() != m_link_wall_term.size())
         throw Error("Lattice: the link mask does not match the link arrays");
     m_link_node = DeviceBuffer<std::uint32_t>(links.node);
     m_link_velocity = DeviceBuffer<std::uint32_t>(links.velocity);
     m_link_pass_order = DeviceBuffer<std::uint32_t>(links.pass_order);
-    m_sector_fill =
-        DeviceBuffer<std::uint8_t>(sector_fill_masks(boundary, sector_populations<Real>));
     m_wall_incoming = DeviceBuffer<Real>(links.node.size() * static_cast<std::size_t>(shape.nz));
     const auto n = static_cast<std::size_t>(shape.n_cells());
     m_f[0] = DeviceBuffer<Real>(n_velocities * n);

@@ -30,16 +30,16 @@ inline constexpr int
                                     : (sizeof(Real) == sizeof(float) ? 3 : 1);
 
 /// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
-/// the box or per fluid cell as the lattice asks.
+/// the box or per fluid cell (and solid cell that fills a sector) as the lattice asks.
 template <class Real, class Collision, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
     const Index n_slice = lattice.shape().n_slice();
     if (lattice.cell_launch() == CellLaunch::fluid_cells) {
-        // One thread per fluid cell: slice s of the range, the j-th fluid node of the
-        // cross-section (the same in every slice), its x and y read from the packed list.
-        const std::uint32_t* nodes = lattice.fluid_slice_nodes();
-        const auto n_fluid = static_cast<std::uint32_t>(lattice.n_fluid_slice_nodes());
+        // One thread per fluid cell and per solid cell that fills a sector: slice s of the
+        // range, the j-th node of the list (the same in every slice), x and y packed.
+        const std::uint32_t* nodes = lattice.launched_slice_nodes();
+        const auto n_fluid = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
         const Index nx = lattice.shape().nx;
         for_each<stream_collide_min_blocks<Real, Collision, WallRule>>(
             n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
@@ -48,7 +48,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
                 const std::uint32_t packed = nodes[j - s * n_fluid];
                 const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
                 const Index slice_node = x + nx * y;
-                cell.update(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+                cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
             });
         return;
     }

@@ -43,45 +43,49 @@ TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
 {
     using Real = TypeParam;
     const SliceBoundary boundary = disk();
-    Lattice<Real> lattice(LatticeShape{nx, ny, nz, false}, boundary, false);
-    const auto n = static_cast<std::size_t>(lattice.n_cells());
-    // The output buffer holds a marker no step writes; the input a small uniform state.
-    const Real marker = Real(1234.5);
-    lattice.load_populations(std::vector<Real>(n_velocities * n, marker));
-    lattice.swap();
-    lattice.load_populations(std::vector<Real>(n_velocities * n, Real(0.01)));
-    StepInputs<Real> inputs;
-    select_stream_collide<Real>(CollisionKind::bgk, WallRuleKind::bounce_back,
-                                false)(lattice, inputs, 0, nz);
-    lattice.swap();
-    const std::vector<Real> f = lattice.populations_to_host();
+    for (const CellLaunch launch : {CellLaunch::box, CellLaunch::fluid_cells}) {
+        SCOPED_TRACE(launch == CellLaunch::box ? "box launch" : "fluid-cell launch");
+        Lattice<Real> lattice(LatticeShape{nx, ny, nz, false}, boundary, false);
+        lattice.set_cell_launch(launch);
+        const auto n = static_cast<std::size_t>(lattice.n_cells());
+        // The output buffer holds a marker no step writes; the input a small uniform state.
+        const Real marker = Real(1234.5);
+        lattice.load_populations(std::vector<Real>(n_velocities * n, marker));
+        lattice.swap();
+        lattice.load_populations(std::vector<Real>(n_velocities * n, Real(0.01)));
+        StepInputs<Real> inputs;
+        select_stream_collide<Real>(CollisionKind::bgk, WallRuleKind::bounce_back,
+                                    false)(lattice, inputs, 0, nz);
+        lattice.swap();
+        const std::vector<Real> f = lattice.populations_to_host();
 
-    // The arrays start on a sector (cudaMalloc: 256 bytes, the host allocator: 64), so
-    // the sector of entry e is e / sector_populations.
-    const std::size_t per_sector = sector_populations<Real>;
-    const auto fluid = [&](std::size_t e) {
-        return boundary.kind[(e % n) % (nx * ny)] != 0;
-    };
-    std::size_t shared = 0, solid_only = 0;
-    for (std::size_t first = 0; first < f.size(); first += per_sector) {
-        const std::size_t end = std::min(first + per_sector, f.size());
-        bool has_fluid = false, has_solid = false;
-        for (std::size_t e = first; e < end; ++e)
-            (fluid(e) ? has_fluid : has_solid) = true;
-        for (std::size_t e = first; e < end; ++e) {
-            if (fluid(e))
-                EXPECT_NE(f[e], marker) << "fluid entry " << e << " not written";
-            else if (has_fluid)
-                EXPECT_EQ(f[e], Real(0)) << "solid entry " << e << " of a shared sector";
-            else
-                EXPECT_EQ(f[e], marker) << "solid entry " << e << " of a solid sector";
+        // The arrays start on a sector (cudaMalloc: 256 bytes, the host allocator: 64), so
+        // the sector of entry e is e / sector_populations.
+        const std::size_t per_sector = sector_populations<Real>;
+        const auto fluid = [&](std::size_t e) {
+            return boundary.kind[(e % n) % static_cast<std::size_t>(nx * ny)] != 0;
+        };
+        std::size_t shared = 0, solid_only = 0;
+        for (std::size_t first = 0; first < f.size(); first += per_sector) {
+            const std::size_t end = std::min(first + per_sector, f.size());
+            bool has_fluid = false, has_solid = false;
+            for (std::size_t e = first; e < end; ++e)
+                (fluid(e) ? has_fluid : has_solid) = true;
+            for (std::size_t e = first; e < end; ++e) {
+                if (fluid(e))
+                    EXPECT_NE(f[e], marker) << "fluid entry " << e << " not written";
+                else if (has_fluid)
+                    EXPECT_EQ(f[e], Real(0)) << "solid entry " << e << " of a shared sector";
+                else
+                    EXPECT_EQ(f[e], marker) << "solid entry " << e << " of a solid sector";
+            }
+            shared += has_fluid && has_solid;
+            solid_only += !has_fluid;
         }
-        shared += has_fluid && has_solid;
-        solid_only += !has_fluid;
+        // Both kinds of sector occur, so both checks above ran.
+        EXPECT_GT(shared, 0u);
+        EXPECT_GT(solid_only, 0u);
     }
-    // Both kinds of sector occur, so both checks above ran.
-    EXPECT_GT(shared, 0u);
-    EXPECT_GT(solid_only, 0u);
 }
 
 } // namespace

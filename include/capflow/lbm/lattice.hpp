@@ -21,8 +21,9 @@ struct SliceBoundary {
 };
 
 /// Which threads the fused step launches: one per cell of the box, the solid ones
-/// returning after reading their kind, or one per fluid cell, from the list of the
-/// cross-section's fluid nodes (the tube's box is 21 % solid).
+/// returning after reading their kind (or filling a sector), or one per fluid cell, from
+/// a list of the cross-section's fluid nodes and the solid ones that fill sectors (the
+/// tube's box is 21 % solid).
 enum class CellLaunch { box, fluid_cells };
 
 /// Where the fused step's wall rules run: in its pull, per boundary cell (fused), or in a
@@ -71,9 +72,10 @@ public:
     Real* wall_incoming() { return m_wall_incoming.data(); }
     /// The links of a slice in the order the wall pass takes them: q by q.
     const std::uint32_t* link_pass_order() const { return m_link_pass_order.data(); }
-    /// The fluid nodes of the cross-section in ascending order, packed x | y << 16.
-    const std::uint32_t* fluid_slice_nodes() const { return m_fluid_nodes.data(); }
-    Index n_fluid_slice_nodes() const { return static_cast<Index>(m_fluid_nodes.size()); }
+    /// The nodes of the cross-section that the launch over fluid cells runs, ascending,
+    /// packed x | y << 16: the fluid nodes and the solid ones that fill sectors.
+    const std::uint32_t* launched_slice_nodes() const { return m_launched_nodes.data(); }
+    Index n_launched_slice_nodes() const { return static_cast<Index>(m_launched_nodes.size()); }
     /// Force density field, three SoA components (x, y, z) of n_cells each.
     Real* force_field() { return m_force.data(); }
     const Real* force_field() const { return m_force.data(); }
@@ -97,7 +99,7 @@ private:
     DeviceBuffer<Real> m_link_fraction;
     DeviceBuffer<Real> m_link_wall_term;
     DeviceBuffer<Real> m_force;
-    DeviceBuffer<std::uint32_t> m_fluid_nodes;
+    DeviceBuffer<std::uint32_t> m_launched_nodes;
     DeviceBuffer<std::uint32_t> m_link_node;
     DeviceBuffer<std::uint32_t> m_link_velocity;
     DeviceBuffer<std::uint32_t> m_link_pass_order;

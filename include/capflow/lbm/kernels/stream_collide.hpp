@@ -31,10 +31,13 @@ struct StreamCollideCell {
     Real fx, fy, fz;
     const Real* force; ///< SoA force field (x, y, z), or null when field == none
 
-    /// A cell of the box: solid cells only fill the sectors they share with fluid cells.
-    CAPFLOW_HD void operator()(Index cell) const
+    /// A cell of the box.
+    CAPFLOW_HD void operator()(Index cell) const { at(cell, locate(lattice.shape, cell)); }
+
+    /// A cell at a known place: solid cells only fill the sectors they share with fluid
+    /// cells.
+    CAPFLOW_HD void at(Index cell, const CellPlace& place) const
     {
-        const CellPlace place = locate(lattice.shape, cell);
         if (lattice.kind[place.slice_node] == 0) {
             fill_shared_sectors(cell, place);
             return;
