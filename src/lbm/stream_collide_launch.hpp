@@ -13,21 +13,15 @@ namespace capflow::lbm::detail {
 
 /// Blocks per multiprocessor the fused kernel is compiled for, so that a later change
 /// that needs more registers shows in ptxas as spills instead of silently losing a block.
-/// With the wall rules in the pull, BGK and TRT: 4 in fp32 (at most 64 registers; the
-/// kernels use 62-64, 32 warps resident, 18 loads each in flight), 2 in fp64 (at most 128;
-/// they use 117-124); after the wall pass the pull holds no rule and they fit one block
-/// more (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64; the fp32 TRT kernel with a
-/// force field spills 4 bytes to L1 since the solid cells fill sectors). MRT, and the
-/// generic kernel that may run it, hold the 19 moments beside the 19 populations: 3 in
-/// fp32 (80 registers, 4-16 bytes spilled to L1) and 1 in fp64 (about 164, none spilled),
-/// with or without the pass (one block more spills 64-220 bytes).
-template <class Real, class Collision, class WallRule>
-inline constexpr int
-    stream_collide_min_blocks = std::is_same_v<Collision, BgkCollision> ||
-                                        std::is_same_v<Collision, TrtCollision>
-                                    ? (sizeof(Real) == sizeof(float) ? 4 : 2) +
-                                          (std::is_same_v<WallRule, AfterWallPass> ? 1 : 0)
-                                    : (sizeof(Real) == sizeof(float) ? 3 : 1);
+/// With the wall rules in the pull: 4 in fp32 (at most 64 registers; BGK, TRT and MRT use
+/// 62-64, 32 warps resident, 18 loads each in flight), 2 in fp64 (at most 128; they use
+/// 92-124); after the wall pass the pull holds no rule and they fit one block more
+/// (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64; a few kernels spill 4-12 bytes to
+/// L1). MRT, one moment at a time in place, holds no more than the populations; the
+/// generic kernel, which may run any operator, fits the same.
+template <class Real, class WallRule>
+inline constexpr int stream_collide_min_blocks = (sizeof(Real) == sizeof(float) ? 4 : 2) +
+                                                 (std::is_same_v<WallRule, AfterWallPass> ? 1 : 0);
 
 /// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
 /// the box or per fluid cell (and solid cell that fills a sector) as the lattice asks.
@@ -41,7 +35,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         const std::uint32_t* nodes = lattice.launched_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each<stream_collide_min_blocks<Real, Collision, WallRule>>(
+        for_each<stream_collide_min_blocks<Real, WallRule>>(
             n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
                 const auto j = static_cast<std::uint32_t>(i);
                 const std::uint32_t s = j / n_fluid;
@@ -53,7 +47,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each<stream_collide_min_blocks<Real, Collision, WallRule>>(
+    for_each<stream_collide_min_blocks<Real, WallRule>>(
         n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 

@@ -140,6 +140,48 @@ TEST(Collision, PairUpdateEqualsThePopulationByPopulationFormulas)
     }
 }
 
+/// MRT in its matrix form (d'Humieres et al. 2002, Guo forcing in moment space as Guo &
+/// Zheng 2008), from the population-by-population equilibrium and source: m = M g,
+/// m* = m - S (m - M f^eq) + (1 - S/2) M S, g* = M^-1 m* = M^T diag(1/|M_k|^2) m*.
+void mrt_by_matrix(double (&g)[n_velocities], const CollisionRates<double>& r, double fx, double fy,
+                   double fz)
+{
+    const Moments<double> m = moments_of(g, fx, fy, fz);
+    double relaxed[n_moments];
+    for (int k = 0; k < n_moments; ++k) {
+        double moment = 0.0, equilibrium = 0.0, source = 0.0;
+        for (int q = 0; q < n_velocities; ++q) {
+            moment += mrt_moment(k, q) * g[q];
+            equilibrium += mrt_moment(k, q) * equilibrium_shifted(q, m);
+            source += mrt_moment(k, q) * guo_source(q, m, fx, fy, fz);
+        }
+        relaxed[k] = moment - r.mrt[k] * (moment - equilibrium) + (1.0 - 0.5 * r.mrt[k]) * source;
+    }
+    for (int q = 0; q < n_velocities; ++q) {
+        g[q] = 0.0;
+        for (int k = 0; k < n_moments; ++k)
+            g[q] += mrt_moment(k, q) * relaxed[k] / mrt_norm2(k);
+    }
+}
+
+TEST(Collision, MrtOneMomentAtATimeEqualsTheMatrixForm)
+{
+    std::mt19937 rng(5);
+    for (const double tau : {0.51, 0.8, 5.0}) {
+        const auto rates = make_collision_rates<double>(CollisionKind::mrt, tau, 3.0 / 16.0);
+        double a[n_velocities], b[n_velocities];
+        random_state(rng, a);
+        for (int q = 0; q < n_velocities; ++q)
+            b[q] = a[q];
+        const double f[3] = {3e-5, -1e-5, 4e-5};
+        MrtCollision::apply(a, rates, f[0], f[1], f[2]);
+        mrt_by_matrix(b, rates, f[0], f[1], f[2]);
+        // Values below 0.1 through a few dozen roundings in either form: a few 1e-17.
+        for (int q = 0; q < n_velocities; ++q)
+            EXPECT_NEAR(a[q], b[q], 2e-16) << "tau " << tau << ", q " << q;
+    }
+}
+
 TEST(Collision, RuntimeChoiceMatchesSpecialised)
 {
     std::mt19937 rng(3);

@@ -103,45 +103,62 @@ CAPFLOW_HD constexpr Real times(Real x)
         return Real(c) * x;
 }
 
-/// MRT in the orthogonal basis of mrt_basis.hpp. The 2 x 19 x 19 products with the
-/// basis matrix are written out at compile time from its nonzero entries only (IEEE
-/// arithmetic does not let a compiler drop 0 x): the same sums in the same order, so
-/// the same values, from about half the operations.
+/// MRT in the orthogonal basis of mrt_basis.hpp, one moment at a time and in place: for
+/// each row k, m_k = M_k g, then g += M_k^T [-s_k (m_k - m_k^eq) + (1 - s_k/2) m_k^S] /
+/// |M_k|^2. The rows are orthogonal (integer entries, exact), so a row's change leaves
+/// every other row's moment of g as it was: the result is m* = M g - S (M g - m^eq) + (1 -
+/// S/2) M S mapped back, to round-off, with only g held. The equilibrium and source
+/// moments m^eq = M f^eq and m^S = M S are polynomials of (drho, u, F) whose coefficients
+/// are moments of the weights (mrt_weight_moment), summed at compile time, and the
+/// products with the basis skip its zero entries.
 struct MrtCollision {
     template <class Real>
     CAPFLOW_HD static Moments<Real> apply(Real (&g)[n_velocities], const CollisionRates<Real>& r,
                                           Real fx, Real fy, Real fz)
     {
         const Moments<Real> m = moments_of(g, fx, fy, fz);
-        Real neq[n_velocities], source[n_velocities];
-        for_velocities<0, n_velocities>([&](auto qq) {
-            constexpr int q = decltype(qq)::value;
-            neq[q] = g[q] - equilibrium_shifted<q>(m);
-            source[q] = guo_source<q>(m, fx, fy, fz);
-        });
-        Real change[n_moments];
+        const Real u[3] = {m.ux, m.uy, m.uz}, force[3] = {fx, fy, fz};
+        const Real drho = m.density_deviation, rho = Real(1) + drho;
+        const Real u2 = m.ux * m.ux + m.uy * m.uy + m.uz * m.uz;
+        const Real uf = m.ux * fx + m.uy * fy + m.uz * fz;
         for_velocities<0, n_moments>([&](auto kk) {
             constexpr int k = decltype(kk)::value;
-            Real m_neq = 0, m_source = 0;
+            Real moment = 0;
             for_velocities<0, n_velocities>([&](auto qq) {
                 constexpr int q = decltype(qq)::value, entry = mrt_moment(k, q);
-                if constexpr (entry != 0) {
-                    m_neq += times<entry>(neq[q]);
-                    m_source += times<entry>(source[q]);
+                if constexpr (entry != 0)
+                    moment += times<entry>(g[q]);
+            });
+            // f^eq_q - w_q = w_q [drho + rho (3 c.u + 9/2 (c.u)^2 - 3/2 u^2)] and
+            // S_q = w_q [3 (c - u).F + 9 (c.u)(c.F)], each summed against row k.
+            Real equilibrium = 0, source = 0;
+            constexpr int w0 = mrt_weight_moment(k);
+            if constexpr (w0 != 0) {
+                equilibrium += Real(w0 / 36.0) * (drho - Real(1.5) * rho * u2);
+                source -= Real(3.0 * w0 / 36.0) * uf;
+            }
+            for_velocities<0, 3>([&](auto aa) {
+                constexpr int a = decltype(aa)::value, w1 = mrt_weight_moment(k, a);
+                if constexpr (w1 != 0) {
+                    equilibrium += Real(3.0 * w1 / 36.0) * rho * u[a];
+                    source += Real(3.0 * w1 / 36.0) * force[a];
                 }
+                for_velocities<0, 3>([&](auto bb) {
+                    constexpr int b = decltype(bb)::value, w2 = mrt_weight_moment(k, a, b);
+                    if constexpr (w2 != 0) {
+                        equilibrium += Real(4.5 * w2 / 36.0) * rho * u[a] * u[b];
+                        source += Real(9.0 * w2 / 36.0) * u[a] * force[b];
+                    }
+                });
             });
             const Real s = r.mrt[k];
-            change[k] = (-s * m_neq + (Real(1) - Real(0.5) * s) * m_source) / Real(mrt_norm2(k));
-        });
-        for_velocities<0, n_velocities>([&](auto qq) {
-            constexpr int q = decltype(qq)::value;
-            Real delta = 0;
-            for_velocities<0, n_moments>([&](auto kk) {
-                constexpr int k = decltype(kk)::value, entry = mrt_moment(k, q);
+            const Real change = (s * (equilibrium - moment) + (Real(1) - Real(0.5) * s) * source) *
+                                Real(1.0 / mrt_norm2(k));
+            for_velocities<0, n_velocities>([&](auto qq) {
+                constexpr int q = decltype(qq)::value, entry = mrt_moment(k, q);
                 if constexpr (entry != 0)
-                    delta += times<entry>(change[k]);
+                    g[q] += times<entry>(change);
             });
-            g[q] += delta;
         });
         return m;
     }

@@ -67,6 +67,22 @@ CAPFLOW_HD constexpr int mrt_norm2(int k)
     return norm2[k];
 }
 
+/// 36 sum_q M_kq w_q c_qa c_qb, an integer (36 w_q is 12, 2 or 1); a or b = -1 leaves that
+/// factor out. The MRT equilibrium and Guo source moments are sums of these times
+/// rho, u and F (collision.hpp), so they are taken without the 19 populations' values.
+CAPFLOW_HD constexpr int mrt_weight_moment(int k, int a = -1, int b = -1)
+{
+    const auto component = [](int q, int axis) {
+        return axis < 0 ? 1 : axis == 0 ? cx(q) : axis == 1 ? cy(q) : cz(q);
+    };
+    int sum = 0;
+    for (int q = 0; q < n_velocities; ++q) {
+        const int w36 = q == 0 ? 12 : q <= 6 ? 2 : 1;
+        sum += mrt_moment(k, q) * w36 * component(q, a) * component(q, b);
+    }
+    return sum;
+}
+
 namespace detail {
 constexpr bool mrt_norms_match_rows()
 {
