@@ -3,7 +3,8 @@
 # solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
 # same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
 # fp64, the first solver also with the other collision operators and wall rules, on the
-# Fig. 2 scene and on the large lattice, then the CPU-GPU comparison of the capsule scene. The bandwidth limit is PEAK_BANDWIDTH (B/s, read + write), by default
+# Fig. 2 scene and on the large lattice (the others with MRT and on the large lattice
+# too), then the CPU-GPU comparison of the capsule scene. The bandwidth limit is PEAK_BANDWIDTH (B/s, read + write), by default
 # 3.0e12 (the H100's measured copy rate); tools/gpu-carried-batch.sh passes the rate the
 # pull ceiling measured on the card at hand. Results in $OUT/quick-compare.txt.
 # Usage (repository root, GPU machine, .carry carried):
@@ -40,6 +41,16 @@ for dir in "${solvers[@]}"; do
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
     --kernel specialised "${cells[@]}" --precision both "${timing[@]}" --peak-bandwidth "$peak" \
     --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+  # The others also MRT and the large lattice, rules in the kernel: the first solver's
+  # runs below have these rows too, so each change is measured against its baseline.
+  if [[ "$dir" != "${solvers[0]}" ]]; then
+    "$dir/capflow" bench --diameter 80 --length 320 --collision mrt --wall bouzidi \
+      --kernel specialised --cells box --precision both "${timing[@]}" --peak-bandwidth "$peak" \
+      --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+    "$dir/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
+      --kernel specialised --cells box --precision both --steps 100 --repeats 5 --warmup 20 \
+      --peak-bandwidth "$peak" --json "$json" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
+  fi
   for prec in fp32 fp64; do
     for stage in "${stages[@]}"; do
       stage_option=()
