@@ -3,7 +3,8 @@
 # (speed of light, occupancy, warp stalls, memory workload) on the paper's lattice, and
 # the duration of every kernel of a capsule step (the coupling chain) on the paper's
 # Fig. 5 case. Results in $OUT/ncu-fluid-*.txt (with the wall rules in the kernel, and
-# separate: the wall pass and the kernel after it) and $OUT/ncu-capsule.txt.
+# separate: the wall pass and the kernel after it), the bytes and time of the same kernel
+# in every carried baseline solver, and $OUT/ncu-capsule.txt.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-profile.sh
 # (CAPFLOW_PREBUILT=1: the carried solver, tools/gpu-build-solver.sh)
 set -uo pipefail
@@ -28,6 +29,22 @@ for stage in fused separate; do
     echo "=== fluid kernel, $prec, wall rules $stage"
     grep -E "^  [^ ].*\(|dram__bytes|gpu__time_duration|Memory Throughput|DRAM Throughput|Achieved Occupancy|Theoretical Occupancy|Registers Per|No Eligible|Issued Warp|Stall" \
       "$result_dir/$name" | head -60
+  done
+done
+# The fused kernel of every carried baseline solver (.carry/gpu-bin-*), bytes and time
+# only: what a change moved on the same card (the sector fill, docs/performance.md).
+for dir in .carry/gpu-bin-*; do
+  [[ -x "$dir/capflow" ]] || continue
+  for prec in fp32 fp64; do
+    name=ncu-fluid-$prec-$(cut -c1-7 "$dir/commit").txt
+    LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib" timeout 60 ncu --clock-control none \
+      --kernel-name-base demangled --kernel-name "regex:launch_stream_collide" --launch-skip 6 \
+      --launch-count 1 --metrics dram__bytes_read.sum,dram__bytes_write.sum,gpu__time_duration.sum \
+      "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
+      --kernel specialised --cells box --precision $prec --steps 4 --repeats 1 --warmup 2 \
+      > "$result_dir/$name" 2>&1
+    echo "=== fluid kernel, $prec, $dir"
+    grep -E "dram__bytes|gpu__time_duration" "$result_dir/$name"
   done
 done
 timeout 180 ncu --clock-control none --kernel-name-base demangled --launch-skip 600 \
