@@ -73,7 +73,7 @@ if [[ -x .carry/mpi-bin/capflow && "$skip" != *" ranks "* ]]; then
 fi
 if [[ "$skip" != *" ncu "* ]]; then
   part "Nsight Compute"
-  OUT=$work CAPFLOW_PREBUILT=1 timeout 150 bash tools/gpu-profile.sh >> "$log" 2>&1
+  OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
 fi
 part "done"
 rm -rf "$work"
