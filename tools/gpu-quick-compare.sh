@@ -6,7 +6,8 @@
 # Fig. 2 scene and on the large lattice (the others with MRT and on the large lattice
 # too), then the CPU-GPU comparison of the capsule scene. The bandwidth limit is
 # PEAK_BANDWIDTH (B/s, read + write), by default 3.0e12 (the H100's measured copy rate);
-# tools/gpu-carried-batch.sh passes the rate the pull ceiling measured on the card at hand. Results in $OUT/quick-compare.txt.
+# tools/gpu-carried-batch.sh passes the rate the pull ceiling measured on the card at
+# hand. Results in $OUT/quick-compare.txt.
 # Usage (repository root, GPU machine, .carry carried):
 #   tools/gpu-quick-compare.sh [SOLVER_DIR ...]   (default: .carry/gpu-bin .carry/gpu-bin-base)
 # Each SOLVER_DIR holds a capflow binary, its libraries and its commit (tools/carry.sh);

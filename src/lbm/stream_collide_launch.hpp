@@ -25,7 +25,7 @@ inline constexpr int stream_collide_min_blocks = (sizeof(Real) == sizeof(float) 
 
 /// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
 /// the box or per fluid cell (and solid cell that fills a sector) as the lattice asks.
-template <class Real, class Collision, class WallRule, class Cell>
+template <class Real, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
     const Index n_slice = lattice.shape().n_slice();
@@ -68,10 +68,9 @@ void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, I
     };
     // After the wall pass the kernel is the same for every rule: one instance of it.
     if (lattice.wall_stage() == WallStage::separate)
-        launch_cells<Real, Collision, AfterWallPass>(lattice, make(AfterWallPass{}), first_slice,
-                                                     n_slices);
+        launch_cells<Real, AfterWallPass>(lattice, make(AfterWallPass{}), first_slice, n_slices);
     else
-        launch_cells<Real, Collision, WallRule>(lattice, make(WallRule{}), first_slice, n_slices);
+        launch_cells<Real, WallRule>(lattice, make(WallRule{}), first_slice, n_slices);
 }
 
 template <class Real, class Collision>

@@ -4,10 +4,10 @@
 /// Per fluid cell: pull the 19 populations (stream.hpp), add the per-cell force to
 /// the uniform body force where the scene has a force field, collide (collision.hpp),
 /// store into the other buffer at the same cell. Solid cells are never read through an
-/// uncut link; they write only where they share a 32-byte sector with fluid cells. The wall rules
-/// run in the pull (WallRule) or, before the step, in the wall pass (WallRule = AfterWallPass).
-/// Bytes per fluid-cell update: 2 x 19 x sizeof(Real)
-/// (+ the slice tables, which stay in cache, + the cut links of boundary cells).
+/// uncut link; they write only where they share a 32-byte sector with fluid cells. The
+/// wall rules run in the pull (WallRule) or, before the step, in the wall pass (WallRule =
+/// AfterWallPass). Bytes per fluid-cell update: 2 x 19 x sizeof(Real) (+ the slice
+/// tables, which stay in cache, + the cut links of boundary cells).
 
 #include "capflow/lbm/kernels/collision.hpp"
 #include "capflow/lbm/kernels/stream.hpp"
