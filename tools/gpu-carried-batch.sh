@@ -52,7 +52,7 @@ for dir in .carry/gpu-bin-*; do
   [[ -x "$dir/capflow" ]] && solvers+=("$dir")
 done
 part "pull ceiling"
-timeout 60 .carry/tools/pull_ceiling > "$work/pull-ceiling.txt" 2>&1
+timeout 90 .carry/tools/pull_ceiling > "$work/pull-ceiling.txt" 2>&1
 cat "$work/pull-ceiling.txt" >> "$log"
 # The card's copy rate is the bandwidth limit of the comparison (an H200 may come).
 peak=$(sed -n 's/.*device-to-device copy \([0-9.e+]*\) B\/s.*/\1/p' "$work/pull-ceiling.txt")

@@ -7,7 +7,8 @@
 // in-place streaming (esoteric pull, Lehmann, Krause & Selent 2022,
 // doi:10.3390/computation10060092): one buffer and 19 arrays where capflow streams between two (38
 // arrays), the same bytes per update; whether the card rewards the smaller footprint. Not part of
-// the build; on the GPU machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o
+// the build. Last, the same pull + BGK in capflow's tube (bounce-back walls, solid cells
+// that skip or fill their sectors): what the geometry alone costs. On the GPU machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o
 // pull_ceiling
 // && ./pull_ceiling. Times with CUDA events after warm-up, medians of 7 repeats.
 #include <cuda_runtime.h>
@@ -140,6 +141,58 @@ __global__ void __launch_bounds__(block, min_blocks)
     }
 }
 
+// The tube of capflow's benchmark: the circle inscribed in the box's cross-section is
+// fluid, the 21 % outside it solid. The mask is arithmetic here, where capflow reads
+// per-slice tables, so what this costs beside the periodic box is the geometry alone.
+__device__ bool in_tube(Box b, int x, int y)
+{
+    const float dx = x + 0.5f - 0.5f * b.nx, dy = y + 0.5f - 0.5f * b.ny, r = 0.5f * b.nx;
+    return x >= 0 && y >= 0 && x < int(b.nx) && y < int(b.ny) && dx * dx + dy * dy < r * r;
+}
+
+// Pull + BGK in the tube with half-way bounce-back: a link from a solid cell takes the
+// cell's own opposite population. Solid cells return without writing, or, with
+// fill_sectors, write zeros where their 32-byte sector holds a fluid cell (what capflow's
+// sector fill does), so that every sector written is whole.
+template <class Real, bool fill_sectors, int block, int min_blocks>
+__global__ void __launch_bounds__(block, min_blocks)
+    tube_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b)
+{
+    const unsigned n = b.nx * b.ny * b.nz;
+    const unsigned cell = blockIdx.x * block + threadIdx.x;
+    if (cell >= n)
+        return;
+    const unsigned row = cell / b.nx, z = row / b.ny, x = cell - row * b.nx, y = row - z * b.ny;
+    if (!in_tube(b, int(x), int(y))) {
+        if (!fill_sectors)
+            return;
+        constexpr unsigned per_sector = 32 / sizeof(Real);
+        const unsigned first = x & ~(per_sector - 1);
+        bool shared = false;
+        for (unsigned i = 0; i < per_sector; ++i)
+            shared |= in_tube(b, int(first + i), int(y));
+        if (shared) {
+#pragma unroll
+            for (int q = 0; q < 19; ++q)
+                g[size_t(q) * n + cell] = 0;
+        }
+        return;
+    }
+    Real p[19];
+#pragma unroll
+    for (int q = 0; q < 19; ++q) {
+        constexpr int opposite[19] = {0, 2, 1, 4, 3, 6, 5, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18,
+                                      17};
+        p[q] = in_tube(b, int(x) - cx(q), int(y) - cy(q))
+                   ? f[size_t(q) * n + shifted(b, cell, x, y, z, -cx(q), -cy(q), -cz(q))]
+                   : f[size_t(opposite[q]) * n + cell];
+    }
+    bgk(p);
+#pragma unroll
+    for (int q = 0; q < 19; ++q)
+        g[size_t(q) * n + cell] = p[q];
+}
+
 template <class Real, bool collide, int block, int min_blocks>
 __global__ void __launch_bounds__(block, min_blocks)
     pull_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b)
@@ -192,11 +245,11 @@ double copy_rate()
     return 2.0 * bytes / (ms * 1e-3);
 }
 
+// cells: those whose update counts (the box's, or the tube's fluid cells).
 void report(const char* label, size_t real_size, Box b, int block, int min_blocks, float ms,
-            double peak)
+            double peak, double cells)
 {
-    const double n = double(b.nx) * b.ny * b.nz;
-    const double mlups = n / (ms * 1e-3) / 1e6;
+    const double mlups = cells / (ms * 1e-3) / 1e6;
     const double bytes = 2.0 * 19 * real_size;
     std::printf("%-9s %-5s %3ux%3ux%3u block %3d min_blocks %d: %8.4f ms %8.0f MLUPS %5.1f %% of "
                 "the copy rate\n",
@@ -221,7 +274,7 @@ void run(const char* label, Box b, double peak)
                 <<<blocks, block>>>(i % 2 ? g : f, i % 2 ? f : g, b);
         },
         steps);
-    report(label, sizeof(Real), b, block, min_blocks, ms, peak);
+    report(label, sizeof(Real), b, block, min_blocks, ms, peak, double(n));
     CHECK(cudaFree(f));
     CHECK(cudaFree(g));
 }
@@ -240,8 +293,38 @@ void run_in_place(Box b, double peak)
             esoteric_pull_kernel<Real, block, min_blocks><<<blocks, block>>>(f, b, i % 2);
         },
         steps);
-    report("esoteric", sizeof(Real), b, block, min_blocks, ms, peak);
+    report("esoteric", sizeof(Real), b, block, min_blocks, ms, peak, double(n));
     CHECK(cudaFree(f));
+}
+
+// MLUPS on fluid cells only, as capflow counts them.
+template <class Real, bool fill_sectors, int block, int min_blocks>
+void run_tube(Box b, double peak)
+{
+    const size_t n = size_t(b.nx) * b.ny * b.nz;
+    Real *f, *g;
+    CHECK(cudaMalloc(&f, 19 * n * sizeof(Real)));
+    CHECK(cudaMalloc(&g, 19 * n * sizeof(Real)));
+    CHECK(cudaMemset(f, 0, 19 * n * sizeof(Real)));
+    CHECK(cudaMemset(g, 0, 19 * n * sizeof(Real)));
+    const unsigned blocks = unsigned((n + block - 1) / block);
+    const int steps = n > 10'000'000 ? 20 : 200;
+    const float ms = time_ms(
+        [&](int i) {
+            tube_kernel<Real, fill_sectors, block, min_blocks>
+                <<<blocks, block>>>(i % 2 ? g : f, i % 2 ? f : g, b);
+        },
+        steps);
+    size_t fluid = 0;
+    for (unsigned y = 0; y < b.ny; ++y)
+        for (unsigned x = 0; x < b.nx; ++x) {
+            const double dx = x + 0.5 - 0.5 * b.nx, dy = y + 0.5 - 0.5 * b.ny, r = 0.5 * b.nx;
+            fluid += dx * dx + dy * dy < r * r ? b.nz : 0;
+        }
+    report(fill_sectors ? "tube+fill" : "tube", sizeof(Real), b, block, min_blocks, ms, peak,
+           double(fluid));
+    CHECK(cudaFree(f));
+    CHECK(cudaFree(g));
 }
 
 template <class Real>
@@ -255,6 +338,8 @@ void sweep(Box b, double peak)
     run<Real, true, 256, sizeof(Real) == 4 ? 4 : 2>("pull+BGK", b, peak);
     run_in_place<Real, 128, 1>(b, peak);
     run_in_place<Real, 256, 1>(b, peak);
+    run_tube<Real, false, 256, 1>(b, peak);
+    run_tube<Real, true, 256, 1>(b, peak);
 }
 
 } // namespace
