@@ -5,12 +5,13 @@
 // device-to-device copy rate, this separates what the design costs from what capflow's
 // fused kernel adds (walls, slice tables, forcing). Beside it, the same BGK update with
 // in-place streaming (esoteric pull, Lehmann, Krause & Selent 2022,
-// doi:10.3390/computation10060092): one buffer and 19 arrays where capflow streams between two (38
-// arrays), the same bytes per update; whether the card rewards the smaller footprint. Not part of
-// the build. Last, the same pull + BGK in capflow's tube (bounce-back walls, solid cells
-// that skip or fill their sectors): what the geometry alone costs. On the GPU machine: nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o
-// pull_ceiling
-// && ./pull_ceiling. Times with CUDA events after warm-up, medians of 7 repeats.
+// doi:10.3390/computation10060092): one buffer and 19 arrays where capflow streams
+// between two (38 arrays), the same bytes per update; whether the card rewards the
+// smaller footprint. Last, the same pull + BGK in capflow's tube (bounce-back walls,
+// solid cells that skip or fill their sectors): what the geometry alone costs.
+// Not part of the build; on the GPU machine:
+//   nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o pull_ceiling && ./pull_ceiling
+// Times with CUDA events after warm-up, medians of 7 repeats.
 #include <cuda_runtime.h>
 
 #include <algorithm>
