@@ -8,7 +8,8 @@
 // doi:10.3390/computation10060092): one buffer and 19 arrays where capflow streams
 // between two (38 arrays), the same bytes per update; whether the card rewards the
 // smaller footprint. Last, the same pull + BGK in capflow's tube (bounce-back walls,
-// solid cells that skip or fill their sectors): what the geometry alone costs.
+// solid cells that skip or fill their sectors, or threads only on the sectors that hold
+// fluid): what the geometry alone costs.
 // Not part of the build; on the GPU machine:
 //   nvcc -O3 -arch=sm_90 -std=c++17 tools/pull_ceiling.cu -o pull_ceiling && ./pull_ceiling
 // Times with CUDA events after warm-up, medians of 7 repeats.
@@ -155,14 +156,11 @@ __device__ bool in_tube(Box b, int x, int y)
 // cell's own opposite population. Solid cells return without writing, or, with
 // fill_sectors, write zeros where their 32-byte sector holds a fluid cell (what capflow's
 // sector fill does), so that every sector written is whole.
-template <class Real, bool fill_sectors, int block, int min_blocks>
-__global__ void __launch_bounds__(block, min_blocks)
-    tube_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b)
+template <class Real, bool fill_sectors>
+__device__ void tube_update(const Real* __restrict__ f, Real* __restrict__ g, Box b,
+                            unsigned cell)
 {
     const unsigned n = b.nx * b.ny * b.nz;
-    const unsigned cell = blockIdx.x * block + threadIdx.x;
-    if (cell >= n)
-        return;
     const unsigned row = cell / b.nx, z = row / b.ny, x = cell - row * b.nx, y = row - z * b.ny;
     if (!in_tube(b, int(x), int(y))) {
         if (!fill_sectors)
@@ -192,6 +190,30 @@ __global__ void __launch_bounds__(block, min_blocks)
 #pragma unroll
     for (int q = 0; q < 19; ++q)
         g[size_t(q) * n + cell] = p[q];
+}
+
+// One thread per cell of the box.
+template <class Real, bool fill_sectors, int block, int min_blocks>
+__global__ void __launch_bounds__(block, min_blocks)
+    tube_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b)
+{
+    const unsigned cell = blockIdx.x * block + threadIdx.x;
+    if (cell < b.nx * b.ny * b.nz)
+        tube_update<Real, fill_sectors>(f, g, b, cell);
+}
+
+// One thread per cell of the sectors that hold fluid (a slice's list of them, in order,
+// the same in every slice): no warp of only solid cells, the list read from cache.
+template <class Real, int block, int min_blocks>
+__global__ void __launch_bounds__(block, min_blocks)
+    tube_sectors_kernel(const Real* __restrict__ f, Real* __restrict__ g, Box b,
+                        const unsigned* __restrict__ slice_cells, unsigned per_slice)
+{
+    const unsigned t = blockIdx.x * block + threadIdx.x;
+    if (t >= per_slice * b.nz)
+        return;
+    const unsigned z = t / per_slice;
+    tube_update<Real, true>(f, g, b, z * b.nx * b.ny + slice_cells[t - z * per_slice]);
 }
 
 template <class Real, bool collide, int block, int min_blocks>
@@ -298,34 +320,71 @@ void run_in_place(Box b, double peak)
     CHECK(cudaFree(f));
 }
 
-// MLUPS on fluid cells only, as capflow counts them.
-template <class Real, bool fill_sectors, int block, int min_blocks>
+// The tube's fluid cells and the cells of the 32-byte sectors that hold fluid, in one
+// slice (x fastest, as in memory).
+struct TubeSlice {
+    size_t fluid = 0;
+    std::vector<unsigned> sector_cells;
+};
+
+TubeSlice tube_slice(Box b, size_t real_size)
+{
+    const auto fluid = [&](unsigned x, unsigned y) {
+        const double dx = x + 0.5 - 0.5 * b.nx, dy = y + 0.5 - 0.5 * b.ny, r = 0.5 * b.nx;
+        return dx * dx + dy * dy < r * r;
+    };
+    const unsigned per_sector = unsigned(32 / real_size);
+    TubeSlice s;
+    for (unsigned y = 0; y < b.ny; ++y)
+        for (unsigned x0 = 0; x0 < b.nx; x0 += per_sector) {
+            bool shared = false;
+            for (unsigned x = x0; x < x0 + per_sector; ++x) {
+                s.fluid += fluid(x, y);
+                shared |= fluid(x, y);
+            }
+            for (unsigned x = x0; shared && x < x0 + per_sector; ++x)
+                s.sector_cells.push_back(y * b.nx + x);
+        }
+    return s;
+}
+
+// layout 0: box threads, solid cells skip; 1: box threads, solid cells fill their sectors;
+// 2: threads on the sectors that hold fluid. MLUPS on fluid cells only, as capflow counts.
+template <class Real, int layout, int block, int min_blocks>
 void run_tube(Box b, double peak)
 {
     const size_t n = size_t(b.nx) * b.ny * b.nz;
+    const TubeSlice slice = tube_slice(b, sizeof(Real));
     Real *f, *g;
+    unsigned* slice_cells;
     CHECK(cudaMalloc(&f, 19 * n * sizeof(Real)));
     CHECK(cudaMalloc(&g, 19 * n * sizeof(Real)));
+    CHECK(cudaMalloc(&slice_cells, slice.sector_cells.size() * sizeof(unsigned)));
     CHECK(cudaMemset(f, 0, 19 * n * sizeof(Real)));
     CHECK(cudaMemset(g, 0, 19 * n * sizeof(Real)));
-    const unsigned blocks = unsigned((n + block - 1) / block);
+    CHECK(cudaMemcpy(slice_cells, slice.sector_cells.data(),
+                     slice.sector_cells.size() * sizeof(unsigned), cudaMemcpyHostToDevice));
+    const unsigned per_slice = unsigned(slice.sector_cells.size());
+    const size_t threads = layout == 2 ? size_t(per_slice) * b.nz : n;
+    const unsigned blocks = unsigned((threads + block - 1) / block);
     const int steps = n > 10'000'000 ? 20 : 200;
     const float ms = time_ms(
         [&](int i) {
-            tube_kernel<Real, fill_sectors, block, min_blocks>
-                <<<blocks, block>>>(i % 2 ? g : f, i % 2 ? f : g, b);
+            const Real* from = i % 2 ? g : f;
+            Real* to = i % 2 ? f : g;
+            if constexpr (layout == 2)
+                tube_sectors_kernel<Real, block, min_blocks>
+                    <<<blocks, block>>>(from, to, b, slice_cells, per_slice);
+            else
+                tube_kernel<Real, layout == 1, block, min_blocks><<<blocks, block>>>(from, to, b);
         },
         steps);
-    size_t fluid = 0;
-    for (unsigned y = 0; y < b.ny; ++y)
-        for (unsigned x = 0; x < b.nx; ++x) {
-            const double dx = x + 0.5 - 0.5 * b.nx, dy = y + 0.5 - 0.5 * b.ny, r = 0.5 * b.nx;
-            fluid += dx * dx + dy * dy < r * r ? b.nz : 0;
-        }
-    report(fill_sectors ? "tube+fill" : "tube", sizeof(Real), b, block, min_blocks, ms, peak,
-           double(fluid));
+    const char* label[3] = {"tube", "tube+fill", "tube-sect"};
+    report(label[layout], sizeof(Real), b, block, min_blocks, ms, peak,
+           double(slice.fluid) * b.nz);
     CHECK(cudaFree(f));
     CHECK(cudaFree(g));
+    CHECK(cudaFree(slice_cells));
 }
 
 template <class Real>
@@ -339,8 +398,9 @@ void sweep(Box b, double peak)
     run<Real, true, 256, sizeof(Real) == 4 ? 4 : 2>("pull+BGK", b, peak);
     run_in_place<Real, 128, 1>(b, peak);
     run_in_place<Real, 256, 1>(b, peak);
-    run_tube<Real, false, 256, 1>(b, peak);
-    run_tube<Real, true, 256, 1>(b, peak);
+    run_tube<Real, 0, 256, 1>(b, peak);
+    run_tube<Real, 1, 256, 1>(b, peak);
+    run_tube<Real, 2, 256, 1>(b, peak);
 }
 
 } // namespace
