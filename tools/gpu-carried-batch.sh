@@ -4,8 +4,8 @@
 # follows), the carried solvers side by side (tools/gpu-quick-compare.sh: every
 # .carry/gpu-bin* present, this commit's first), the carried tests, the Fig. 5 step on 1
 # and 2 ranks of the one GPU where .carry/mpi-bin holds a solver built with MPI (the
-# device's Open MPI 4.1 runs Debian's 4.1 build) and the distributed tests on 1-3 ranks
-# where it holds test_parallel, and Nsight Compute on the fluid kernel
+# device's Open MPI 4.1 runs Debian's 4.1 build) and the distributed tests on 2 ranks
+# where it holds test_parallel (1 and 3 ranks: CI, on the CPU), and Nsight Compute on the fluid kernel
 # and the capsule step (tools/gpu-profile.sh). What .carry lacks is built here first with
 # -j16: this commit's solver and tests (CUDA, no MPI or HDF5, as `tools/carry.sh
 # --gpu-binary` builds them) when .carry/gpu-bin is missing, the pull ceiling when
@@ -65,16 +65,17 @@ OUT=$work timeout 100 bash tools/gpu-carried-tests.sh >> "$log" 2>&1
 skip=" ${BATCH_SKIP:-} "
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 if [[ -x .carry/mpi-bin/test_parallel ]]; then
-  part "the distributed tests on 1, 2 and 3 ranks of the one GPU (.carry/mpi-bin)"
-  for ranks in 1 2 3; do
-    LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 120 mpirun -n $ranks \
-      -x LD_LIBRARY_PATH .carry/mpi-bin/test_parallel --gtest_brief=1 \
-      > "$work/test_parallel-ranks$ranks.log" 2>&1
-    rc=$?
-    echo "test_parallel on $ranks ranks: exit $rc; $(grep -E '^\[  (PASSED|FAILED)  \]' \
-      "$work/test_parallel-ranks$ranks.log" | head -2 | tr '\n' ' ')" | tee -a "$log"
-    grep -E '^\[  FAILED  \]|Failure' "$work/test_parallel-ranks$ranks.log" | head -10 | tee -a "$log"
-  done
+  part "the distributed tests on 2 ranks of the one GPU (.carry/mpi-bin)"
+  LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 120 mpirun -n 2 \
+    -x LD_LIBRARY_PATH .carry/mpi-bin/test_parallel --gtest_brief=1 > "$work/test_parallel.log" 2>&1
+  rc=$?
+  echo "test_parallel on 2 ranks: exit $rc; $(grep -E '^\[  (PASSED|FAILED)  \]' \
+    "$work/test_parallel.log" | head -2 | tr '\n' ' ')" | tee -a "$log"
+  grep -E '^\[  FAILED  \]|Failure' "$work/test_parallel.log" | head -10 | tee -a "$log"
+fi
+if [[ "$skip" != *" ncu "* ]]; then
+  part "Nsight Compute"
+  OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
 fi
 if [[ -x .carry/mpi-bin/capflow && "$skip" != *" ranks "* ]]; then
   part "the Fig. 5 step on 1 and 2 ranks of the one GPU (.carry/mpi-bin: MPI, no HDF5)"
@@ -83,10 +84,6 @@ if [[ -x .carry/mpi-bin/capflow && "$skip" != *" ranks "* ]]; then
       -x LD_LIBRARY_PATH .carry/mpi-bin/capflow bench --scene inputs/paper/fig5_ca0.05_A2.toml \
       --steps 200 --repeats 5 --warmup 50 --json "$work/bench-ranks$ranks.jsonl" >> "$log" 2>&1
   done
-fi
-if [[ "$skip" != *" ncu "* ]]; then
-  part "Nsight Compute"
-  OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
 fi
 part "done"
 rm -rf "$work"
