@@ -67,7 +67,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 if [[ -x .carry/mpi-bin/test_parallel ]]; then
   part "the distributed tests on 2 ranks of the one GPU (.carry/mpi-bin)"
   LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 120 mpirun -n 2 \
-    -x LD_LIBRARY_PATH .carry/mpi-bin/test_parallel --gtest_brief=1 > "$work/test_parallel.log" 2>&1
+    -x LD_LIBRARY_PATH .carry/mpi-bin/test_parallel --gtest_brief=1 --gtest_color=no > "$work/test_parallel.log" 2>&1
   rc=$?
   echo "test_parallel on 2 ranks: exit $rc; $(grep -E '^\[  (PASSED|FAILED)  \]' \
     "$work/test_parallel.log" | head -2 | tr '\n' ' ')" | tee -a "$log"
