@@ -38,4 +38,19 @@ if [[ "${1:-}" == --gpu-binary ]]; then
   git rev-parse HEAD > "$target/commit"
   echo "carried the CUDA solver and tests: $(du -sh "$target" | cut -f1) in $target"
 fi
+# With --mpi-binary: a CUDA solver and test_parallel built with MPI (no HDF5) into
+# .carry/mpi-bin, for the batch's distributed tests and 2-rank timing on the one GPU (the
+# device's Open MPI 4.1 runs Debian's 4.1 build).
+if [[ "${1:-}" == --mpi-binary ]]; then
+  export PATH=/usr/local/cuda/bin:$PATH
+  cmake -S . -B build/cuda-mpi -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+    -DCAPFLOW_ENABLE_MPI=ON -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
+  cmake --build build/cuda-mpi --target capflow test_parallel > /dev/null
+  rm -rf .carry/mpi-bin
+  mkdir -p .carry/mpi-bin
+  cp build/cuda-mpi/src/capflow build/cuda-mpi/tests/test_parallel .carry/mpi-bin/
+  git rev-parse HEAD > .carry/mpi-bin/commit
+  echo "carried the CUDA + MPI solver and test_parallel: $(du -sh .carry/mpi-bin | cut -f1)"
+fi
 echo "carried: $(du -sh .carry | cut -f1) in .carry"
