@@ -146,7 +146,8 @@ __global__ void __launch_bounds__(block, min_blocks)
 // The tube of capflow's benchmark: the circle inscribed in the box's cross-section is
 // fluid, the 21 % outside it solid. The mask is arithmetic here, where capflow reads
 // per-slice tables, so what this costs beside the periodic box is the geometry alone.
-__device__ bool in_tube(Box b, int x, int y)
+// The sectors are those of x within a row: nx is a multiple of 8 in the boxes swept.
+__host__ __device__ bool in_tube(Box b, int x, int y)
 {
     const float dx = x + 0.5f - 0.5f * b.nx, dy = y + 0.5f - 0.5f * b.ny, r = 0.5f * b.nx;
     return x >= 0 && y >= 0 && x < int(b.nx) && y < int(b.ny) && dx * dx + dy * dy < r * r;
@@ -329,18 +330,14 @@ struct TubeSlice {
 
 TubeSlice tube_slice(Box b, size_t real_size)
 {
-    const auto fluid = [&](unsigned x, unsigned y) {
-        const double dx = x + 0.5 - 0.5 * b.nx, dy = y + 0.5 - 0.5 * b.ny, r = 0.5 * b.nx;
-        return dx * dx + dy * dy < r * r;
-    };
     const unsigned per_sector = unsigned(32 / real_size);
     TubeSlice s;
     for (unsigned y = 0; y < b.ny; ++y)
         for (unsigned x0 = 0; x0 < b.nx; x0 += per_sector) {
             bool shared = false;
             for (unsigned x = x0; x < x0 + per_sector; ++x) {
-                s.fluid += fluid(x, y);
-                shared |= fluid(x, y);
+                s.fluid += in_tube(b, int(x), int(y));
+                shared |= in_tube(b, int(x), int(y));
             }
             for (unsigned x = x0; shared && x < x0 + per_sector; ++x)
                 s.sector_cells.push_back(y * b.nx + x);
