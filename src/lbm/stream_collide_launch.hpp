@@ -11,17 +11,34 @@
 
 namespace capflow::lbm::detail {
 
-/// Blocks per multiprocessor the fused kernel is compiled for, so that a later change
-/// that needs more registers shows in ptxas as spills instead of silently losing a block.
-/// With the wall rules in the pull: 4 in fp32 (at most 64 registers; BGK, TRT and MRT use
-/// 62-64, 32 warps resident, 18 loads each in flight), 2 in fp64 (at most 128; they use
-/// 92-124); after the wall pass the pull holds no rule and they fit one block more
-/// (ptxas, sm_90: 48 registers in fp32, 78-80 in fp64; a few kernels spill 4-12 bytes to
-/// L1). MRT, one moment at a time in place, holds no more than the populations; the
-/// generic kernel, which may run any operator, fits the same.
+/// The fused kernel's block shape: threads a block and blocks a multiprocessor, so that
+/// a later change that needs more registers shows in ptxas as spills instead of silently
+/// losing a block. Registers cap at 65,536 / (threads x blocks) (ptxas, sm_90):
+/// - fp32, wall rules in the pull: 256 x 4 (at most 64; BGK, TRT and MRT use 62-64,
+///   32 warps resident, 18 loads each in flight). 128 x 9 (56) spills up to 20 bytes in
+///   MRT.
+/// - fp64, rules in the pull: 128 x 5 (at most 96; they use 90-96, no spills; 20 warps
+///   resident). 256 x 2 (92-124 registers, 16 warps) until the fourteenth session; 256 x 3
+///   (80) spills 40-76 bytes.
+/// - after the wall pass the pull holds no rule: 256 x 5 in fp32 (48 registers), 256 x 3
+///   in fp64 (78-80); a few kernels spill 4-12 bytes to L1.
+/// MRT, one moment at a time in place, holds no more than the populations; the generic
+/// kernel, which may run any operator, fits the same.
 template <class Real, class WallRule>
-inline constexpr int stream_collide_min_blocks = (sizeof(Real) == sizeof(float) ? 4 : 2) +
-                                                 (std::is_same_v<WallRule, AfterWallPass> ? 1 : 0);
+struct StreamCollideShape {
+    static constexpr bool wall_pass = std::is_same_v<WallRule, AfterWallPass>;
+    static constexpr bool fp64_rules = !wall_pass && sizeof(Real) == sizeof(double);
+    static constexpr int block_threads = fp64_rules ? 128 : 256;
+    static constexpr int min_blocks =
+        fp64_rules ? 5 : (sizeof(Real) == sizeof(float) ? 4 : 2) + (wall_pass ? 1 : 0);
+};
+
+template <class Real, class WallRule, class F>
+void for_each_cell(Index n, F f)
+{
+    using Shape = StreamCollideShape<Real, WallRule>;
+    for_each<Shape::min_blocks, Shape::block_threads>(n, f);
+}
 
 /// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
 /// the box or per fluid cell (and solid cell that fills a sector) as the lattice asks.
@@ -35,20 +52,19 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         const std::uint32_t* nodes = lattice.launched_slice_nodes();
         const auto n_fluid = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each<stream_collide_min_blocks<Real, WallRule>>(
-            n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
-                const auto j = static_cast<std::uint32_t>(i);
-                const std::uint32_t s = j / n_fluid;
-                const std::uint32_t packed = nodes[j - s * n_fluid];
-                const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
-                const Index slice_node = x + nx * y;
-                cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
-            });
+        for_each_cell<Real, WallRule>(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
+            const auto j = static_cast<std::uint32_t>(i);
+            const std::uint32_t s = j / n_fluid;
+            const std::uint32_t packed = nodes[j - s * n_fluid];
+            const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
+            const Index slice_node = x + nx * y;
+            cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+        });
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each<stream_collide_min_blocks<Real, WallRule>>(
-        n_slices * n_slice, [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
+    for_each_cell<Real, WallRule>(n_slices * n_slice,
+                                  [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision, class WallRule, ForceField field>

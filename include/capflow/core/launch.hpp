@@ -5,9 +5,10 @@
 /// CUDA backend, an OpenMP loop otherwise. reduce(n, identity, f) sums f(i) in a
 /// fixed order for a given backend and size (not the thread count), so results repeat
 /// bitwise from run to run. f is a functor or a CAPFLOW_LAMBDA lambda captured by value.
-/// for_each<min_blocks>(n, f) asks the compiler to fit min_blocks blocks on each
-/// multiprocessor (registers capped to match): for a kernel whose speed is the loads it
-/// keeps in flight, occupancy traded against registers (the fused fluid kernel).
+/// for_each<min_blocks, block_threads>(n, f) launches blocks of block_threads (256 unless
+/// given) and asks the compiler to fit min_blocks of them on each multiprocessor
+/// (registers capped to match): for a kernel whose speed is the loads it keeps in flight,
+/// occupancy traded against registers (the fused fluid kernel).
 
 #include "capflow/core/config.hpp"
 #include "capflow/core/device_buffer.hpp"
@@ -35,10 +36,10 @@ namespace detail {
 inline constexpr int block_size = 256;
 inline constexpr Index max_reduce_blocks = 1024;
 
-template <int min_blocks, class F>
-__global__ void __launch_bounds__(block_size, min_blocks) for_each_kernel(Index n, F f)
+template <int min_blocks, int block_threads, class F>
+__global__ void __launch_bounds__(block_threads, min_blocks) for_each_kernel(Index n, F f)
 {
-    const Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x;
+    const Index i = static_cast<Index>(blockIdx.x) * block_threads + threadIdx.x;
     if (i < n)
         f(i);
 }
@@ -187,14 +188,14 @@ std::vector<T> segmented_reduce(Index n_segments, Index segment_length, T identi
     return detail::scratch_to_host(out, n_segments);
 }
 
-template <int min_blocks = 1, class F>
+template <int min_blocks = 1, int block_threads = detail::block_size, class F>
 void for_each(Index n, F f)
 {
     if (n <= 0)
         return;
-    const auto n_blocks = static_cast<unsigned>((n + detail::block_size - 1) / detail::block_size);
-    detail::for_each_kernel<min_blocks>
-        <<<n_blocks, detail::block_size, 0, detail::current_stream()>>>(n, f);
+    const auto n_blocks = static_cast<unsigned>((n + block_threads - 1) / block_threads);
+    detail::for_each_kernel<min_blocks, block_threads>
+        <<<n_blocks, block_threads, 0, detail::current_stream()>>>(n, f);
     CAPFLOW_CHECK_LAUNCH();
 }
 
@@ -293,7 +294,7 @@ void PendingSum<T>::start(Index n, T identity, F f)
 
 #else
 
-template <int min_blocks = 1, class F>
+template <int min_blocks = 1, int block_threads = 256, class F>
 void for_each(Index n, F f)
 {
 #pragma omp parallel for schedule(static)
