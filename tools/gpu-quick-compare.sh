@@ -24,6 +24,10 @@ done
 work=$(mktemp -d)
 for prec in fp32 fp64; do
   sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_$prec.toml"
+  # The same step with explicit Euler for the node advance, the integrator that issue 6
+  # allows where it is validated equal to RK4 (docs/accuracy-cost.md: D and C1 within 0.1 %).
+  sed "s/^precision = .*/precision = \"$prec\"\nmembrane_integrator = \"euler\"/" \
+    inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_euler_$prec.toml"
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$log"
 timing=(--steps 200 --repeats 5 --warmup 50)
@@ -75,6 +79,11 @@ for stage in fused separate; do
   "${solvers[0]}/capflow" bench --scene inputs/paper/fig2_ca0.2.toml --wall-stage $stage \
     "${timing[@]}" --json "$out/bench-fig2.jsonl" 2>&1 \
     | grep -E "^scene|^full step|^fluid only|^capsule" | tee -a "$log"
+done
+for prec in fp32 fp64; do
+  "${solvers[0]}/capflow" bench --scene "$work/fig5_euler_$prec.toml" "${timing[@]}" \
+    --json "$out/bench-fig5-euler.jsonl" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" \
+    | tee -a "$log"
 done
 # The large lattice (51.5 M fluid cells) with the first solver only.
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
