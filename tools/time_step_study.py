@@ -111,7 +111,7 @@ def main():
         for c, vmax, integrator, t, r in curves:
             if c == cells:
                 ax.plot(t, r, "-" if integrator == "rk4" else "--",
-                        label=f"Vmax = {vmax:g}, {integrator}")
+                        color=f"C{args.vmax.index(vmax)}", label=f"Vmax = {vmax:g}, {integrator}")
         ax.set_title(f"{cells} cells per a0")
         ax.set_xlabel("t*")
         ax.legend(fontsize=8)
