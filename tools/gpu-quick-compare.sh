@@ -24,8 +24,8 @@ done
 work=$(mktemp -d)
 for prec in fp32 fp64; do
   sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_$prec.toml"
-  # The same step with explicit Euler for the node advance, the integrator that issue 6
-  # allows where it is validated equal to RK4 (docs/accuracy-cost.md: D and C1 within 0.1 %).
+  # The same step with explicit Euler for the node advance: its cost beside RK4's. Equal
+  # to RK4 at Re = 0.2, first order off it at Re = 10 (docs/accuracy-cost.md).
   sed "s/^precision = .*/precision = \"$prec\"\nmembrane_integrator = \"euler\"/" \
     inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_euler_$prec.toml"
 done

@@ -18,8 +18,8 @@ namespace capflow::lbm::detail {
 ///   32 warps resident, 18 loads each in flight). 128 x 9 (56) spills up to 20 bytes in
 ///   MRT.
 /// - fp64, rules in the pull: 128 x 5 (at most 96; they use 90-96, no spills; 20 warps
-///   resident). 256 x 2 (92-124 registers, 16 warps) until the fourteenth session; 256 x 3
-///   (80) spills 40-76 bytes.
+///   resident), between 256 x 2 (92-124 registers, 16 warps) and 256 x 3 (80), which
+///   spills 40-76 bytes.
 /// - after the wall pass the pull holds no rule: 256 x 5 in fp32 (48 registers), 256 x 3
 ///   in fp64 (78-80); a few kernels spill 4-12 bytes to L1.
 /// MRT, one moment at a time in place, holds no more than the populations; the generic
