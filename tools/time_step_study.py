@@ -74,7 +74,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--capflow", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--cells", type=int, nargs="+", default=[4, 8])
+    parser.add_argument("--cells", type=int, nargs="+", default=[4, 8], choices=[4, 8, 16])
     parser.add_argument("--vmax", type=float, nargs="+", default=[0.05, 0.025, 0.0125])
     args = parser.parse_args()
     out = Path(args.out)
