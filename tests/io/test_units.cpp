@@ -140,6 +140,21 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     const LatticeUnits fig2_tau5 = fig2_at("5.0");
     EXPECT_NEAR(fig2_tau5.area_modulus, 2.2616, 1e-3);
     EXPECT_TRUE(fig2_tau5.cautions.empty());
+    // The paper's pulsatile Fig. 5 (A = 2): peak (1 + A) Vmax = 0.15, where the time-step
+    // study found r_c/R 10-14 % off its small-Vmax limit; Vmax = 0.025 (peak 0.075, 3-4 %)
+    // is below the caution.
+    const std::string pulsatile = "[flow]\nRe = 10.0\npulsation_frequency = 0.02\n"
+                                  "pulsation_amplitude = 2.0\nmax_velocity = {}\n[capsule]\n"
+                                  "Ca = 0.05\n";
+    const auto fig5_at = [&](const char* vmax) {
+        std::string text = pulsatile;
+        text.replace(text.find("{}"), 2, vmax);
+        return derive_units(parse_scene(text, "fig5_pulsatile.toml"));
+    };
+    const LatticeUnits fast = fig5_at("0.05");
+    ASSERT_EQ(fast.cautions.size(), 1u);
+    EXPECT_EQ(fast.cautions[0].rfind("flow.max_velocity:", 0), 0u);
+    EXPECT_TRUE(fig5_at("0.025").cautions.empty());
     // The neo-Hookean area modulus is 3 Gs (small-strain limit of its tensions).
     const LatticeUnits soft = derive_units(parse_scene(fig5 + "law = \"neo-hookean\"\n", "n.toml"));
     EXPECT_NEAR(soft.area_modulus, 3.0 * 0.04, 1e-12);
