@@ -5,9 +5,9 @@
 # .carry/gpu-bin* present, this commit's first), the carried tests, the Fig. 5 step on 1
 # and 2 ranks of the one GPU where .carry/mpi-bin holds a solver built with MPI (the
 # device's Open MPI 4.1 runs Debian's 4.1 build) and the distributed tests on 2 ranks
-# where it holds test_parallel (1 and 3 ranks: CI, on the CPU), the time-step study at
-# 16 cells per a0 (tools/time_step_study.py), and Nsight Compute on the fluid kernel
-# and the capsule step (tools/gpu-profile.sh). What .carry lacks is built here first with
+# where it holds test_parallel (1 and 3 ranks: CI, on the CPU), Nsight Compute on the
+# fluid kernel and the capsule step (tools/gpu-profile.sh), and the time-step study at
+# 16 cells per a0 (tools/time_step_study.py). What .carry lacks is built here first with
 # -j16: this commit's solver and tests (CUDA, no MPI or HDF5, as `tools/carry.sh
 # --gpu-binary` builds them) when .carry/gpu-bin is missing, the pull ceiling when
 # .carry/tools/pull_ceiling is. Each part has its own time limit, so one that hangs costs
@@ -75,6 +75,10 @@ if [[ -x .carry/mpi-bin/test_parallel ]]; then
     "$work/test_parallel.log" | head -2 | tr '\n' ' ')" | tee -a "$log"
   grep -E '^\[  FAILED  \]|Failure' "$work/test_parallel.log" | head -10 | tee -a "$log"
 fi
+if [[ "$skip" != *" ncu "* ]]; then
+  part "Nsight Compute"
+  OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
+fi
 if [[ "$skip" != *" timestep "* ]]; then
   # The paper's 16 cells per a0 of the time-step study (six runs, 224,000 steps in all;
   # its 4 and 8 cells per a0 ran on the CPU): whether Euler falls within RK4's own
@@ -83,10 +87,6 @@ if [[ "$skip" != *" timestep "* ]]; then
   LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 150 python3 \
     tools/time_step_study.py --capflow .carry/gpu-bin/capflow --out "$work/time-step-16" \
     --cells 16 >> "$log" 2>&1
-fi
-if [[ "$skip" != *" ncu "* ]]; then
-  part "Nsight Compute"
-  OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
 fi
 if [[ -x .carry/mpi-bin/capflow && "$skip" != *" ranks "* ]]; then
   part "the Fig. 5 step on 1 and 2 ranks of the one GPU (.carry/mpi-bin: MPI, no HDF5)"
