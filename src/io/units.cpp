@@ -30,8 +30,8 @@ constexpr double area_modulus_caution_at_high_tau = 5.0;
 constexpr double high_tau = 5.0;
 /// Peak lattice velocity beyond which a capsule's migration carries an error of several
 /// per cent from the velocity scale alone: in the time-step study at Re = 10
-/// (docs/accuracy-cost.md; Fig. 5 case at 4 and 8 cells per a0, RK4), r_c/R at t* = 5
-/// falls short of its Richardson limit in Vmax by 10-14 % at a peak of 0.15, 3-4 % at
+/// (docs/accuracy-cost.md; Fig. 5 case at 4, 8 and 16 cells per a0, RK4), r_c/R at t* = 5
+/// falls short of its Richardson limit in Vmax by 9-14 % at a peak of 0.15, 3-4 % at
 /// 0.075 and about 1 % at 0.0375 (order 1.7-1.8 in Vmax).
 constexpr double capsule_peak_velocity_caution = 0.08;
 
@@ -58,7 +58,7 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
         u.cautions.push_back(
             std::string(scene.flow.tau ? "flow.tau" : "flow.max_velocity") +
             ": peak lattice velocity " + str(u.peak_velocity) + " (Mach " + str(u.mach) +
-            "); at Re = 10 the capsule's r_c/R was found 10-14 % off its small-Vmax limit at a "
+            "); at Re = 10 the capsule's r_c/R was found 9-14 % off its small-Vmax limit at a "
             "peak of 0.15, 3-4 % at 0.075 (docs/accuracy-cost.md); lower flow.max_velocity "
             "for a sweep (the steps grow as 1/Vmax)");
     if (u.area_modulus > area_modulus_caution)

@@ -141,7 +141,7 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     EXPECT_NEAR(fig2_tau5.area_modulus, 2.2616, 1e-3);
     EXPECT_TRUE(fig2_tau5.cautions.empty());
     // The paper's pulsatile Fig. 5 (A = 2): peak (1 + A) Vmax = 0.15, where the time-step
-    // study found r_c/R 10-14 % off its small-Vmax limit; Vmax = 0.025 (peak 0.075, 3-4 %)
+    // study found r_c/R 9-14 % off its small-Vmax limit; Vmax = 0.025 (peak 0.075, 3-4 %)
     // is below the caution.
     const std::string pulsatile = "[flow]\nRe = 10.0\npulsation_frequency = 0.02\n"
                                   "pulsation_amplitude = 2.0\nmax_velocity = {}\n[capsule]\n"
