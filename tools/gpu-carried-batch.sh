@@ -80,9 +80,10 @@ if [[ "$skip" != *" ncu "* ]]; then
   OUT=$work CAPFLOW_PREBUILT=1 timeout 210 bash tools/gpu-profile.sh >> "$log" 2>&1
 fi
 if [[ "$skip" != *" timestep "* ]]; then
-  # The paper's 16 cells per a0 of the time-step study (six runs, 224,000 steps in all;
-  # its 4 and 8 cells per a0 ran on the CPU): whether Euler falls within RK4's own
-  # time-step error there. stdlib only; the plot is made where matplotlib is.
+  # The paper's 16 cells per a0 of the time-step study (six runs, 224,000 steps in all).
+  # The CPU ran its Vmax = 0.05 and 0.025 rows (docs/accuracy-cost.md), which these
+  # check; Vmax = 0.0125 (64,000 steps a run) is new. stdlib only; the plot is made
+  # where matplotlib is.
   part "the time step at 16 cells per a0 (tools/time_step_study.py, .carry/gpu-bin)"
   LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib" timeout 150 python3 \
     tools/time_step_study.py --capflow .carry/gpu-bin/capflow --out "$work/time-step-16" \
