@@ -54,13 +54,15 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
                              " cells, shorter than a lattice cell: node modes finer than the "
                              "kernel are not damped by the fluid; a capsule at rest on the axis "
                              "has been seen to wrinkle slowly (docs/validation.md)");
-    if (u.peak_velocity > capsule_peak_velocity_caution)
+    if (u.peak_velocity > capsule_peak_velocity_caution) {
+        // At fixed Re and resolution Vmax grows with tau, so a scene that sets tau lowers it.
+        const std::string key = scene.flow.tau ? "flow.tau" : "flow.max_velocity";
         u.cautions.push_back(
-            std::string(scene.flow.tau ? "flow.tau" : "flow.max_velocity") +
-            ": peak lattice velocity " + str(u.peak_velocity) + " (Mach " + str(u.mach) +
+            key + ": peak lattice velocity " + str(u.peak_velocity) + " (Mach " + str(u.mach) +
             "); at Re = 10 the capsule's r_c/R was found 9-14 % off its small-Vmax limit at a "
-            "peak of 0.15, 3-4 % at 0.075 (docs/accuracy-cost.md); lower flow.max_velocity "
-            "for a sweep (the steps grow as 1/Vmax)");
+            "peak of 0.15, 3-4 % at 0.075 (docs/accuracy-cost.md); lower " +
+            key + " for a sweep (the steps grow as 1/Vmax)");
+    }
     if (u.area_modulus > area_modulus_caution)
         u.cautions.push_back("capsule.Ca: area modulus Ks = " + str(u.area_modulus) +
                              " in lattice units, above the " + str(area_modulus_caution) +

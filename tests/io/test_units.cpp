@@ -125,13 +125,16 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     // gamma = Vmax / 160, Gs = nu gamma 16 / 0.05 = 0.05014, Ks = 201 Gs = 10.08: below
     // the general bound, above the one at tau > 5. At tau = 5 (nu = 1.5) Ks = 10.08
     // (1.5 / (19/6))^2 = 2.26: no caution.
+    // A scene's units with one value put in at its "{}".
+    const auto units_with = [](std::string text, const char* value) {
+        text.replace(text.find("{}"), 2, value);
+        return derive_units(parse_scene(text, "scene.toml"));
+    };
     const std::string fig2 = "[flow]\nRe = 0.2\ntau = {}\n[capsule]\nCa = 0.05\n"
                              "initial_radial_position = 0.55\n[numerics]\ncollision = "
                              "\"mrt\"\n";
     const auto fig2_at = [&](const char* tau) {
-        std::string text = fig2;
-        text.replace(text.find("{}"), 2, tau);
-        return derive_units(parse_scene(text, "fig2.toml"));
+        return units_with(fig2, tau);
     };
     const LatticeUnits fig2_tau10 = fig2_at("10.0");
     EXPECT_NEAR(fig2_tau10.area_modulus, 10.078, 1e-3);
@@ -147,11 +150,10 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
                                   "pulsation_amplitude = 2.0\nmax_velocity = {}\n[capsule]\n"
                                   "Ca = 0.05\n";
     const auto fig5_at = [&](const char* vmax) {
-        std::string text = pulsatile;
-        text.replace(text.find("{}"), 2, vmax);
-        return derive_units(parse_scene(text, "fig5_pulsatile.toml"));
+        return units_with(pulsatile, vmax);
     };
     const LatticeUnits fast = fig5_at("0.05");
+    EXPECT_NEAR(fast.peak_velocity, 0.15, 1e-15);
     ASSERT_EQ(fast.cautions.size(), 1u);
     EXPECT_EQ(fast.cautions[0].rfind("flow.max_velocity:", 0), 0u);
     EXPECT_TRUE(fig5_at("0.025").cautions.empty());
