@@ -40,7 +40,7 @@ for dir in "${solvers[@]}"; do
   # The first solver also launches a thread per fluid cell (the box is the default) and
   # runs the wall rules in a pass of their own (--wall-stage, from cb1c4e6 on).
   cells=(--cells box) stages=(fused)
-  [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells both --wall-stage both) stages=(fused separate)
+  [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells all --wall-stage both) stages=(fused separate)
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
   json=$out/bench-$(cut -c1-7 "$dir/commit").jsonl
   "$dir/capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
@@ -87,7 +87,7 @@ for prec in fp32 fp64; do
 done
 # The large lattice (51.5 M fluid cells) with the first solver only.
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \
-  --kernel specialised --cells both --wall-stage both --precision both --steps 100 --repeats 5 \
+  --kernel specialised --cells all --wall-stage both --precision both --steps 100 --repeats 5 \
   --warmup 20 \
   --peak-bandwidth "$peak" --json "$out/bench-large.jsonl" 2>&1 | grep -E "fp32|fp64" | tee -a "$log"
 export LD_LIBRARY_PATH="$PWD/${solvers[0]}:$PWD/.carry/lib"

@@ -47,7 +47,7 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
 
 struct BenchResult {
     std::string kernel;
-    std::string launch;     ///< box | fluid
+    std::string launch;     ///< box | tiles16 | tiles8 | fluid
     std::string wall_stage; ///< fused | separate
     std::string precision;
     double median_s = 0.0; ///< per step
@@ -57,6 +57,21 @@ struct BenchResult {
     long fluid_cells = 0;
     long cells = 0;
 };
+
+const char* launch_name(lbm::CellLaunch launch)
+{
+    switch (launch) {
+    case lbm::CellLaunch::box:
+        return "box";
+    case lbm::CellLaunch::tiles_16x2:
+        return "tiles16";
+    case lbm::CellLaunch::tiles_8x4:
+        return "tiles8";
+    case lbm::CellLaunch::fluid_cells:
+        return "fluid";
+    }
+    return "?";
+}
 
 template <class Real>
 BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic,
@@ -78,7 +93,7 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     std::sort(per_step.begin(), per_step.end());
     BenchResult result;
     result.kernel = generic ? "generic" : "specialised";
-    result.launch = cells == lbm::CellLaunch::fluid_cells ? "fluid" : "box";
+    result.launch = launch_name(cells);
     result.wall_stage = stage == lbm::WallStage::separate ? "separate" : "fused";
     result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
     result.median_s = per_step[per_step.size() / 2];
@@ -281,16 +296,23 @@ int bench(const BenchOptions& o, std::ostream& out)
     if (o.kernel == "both" || o.kernel == "generic")
         kernels.push_back(true);
     std::vector<lbm::CellLaunch> launches;
-    if (o.cells == "both" || o.cells == "box")
-        launches.push_back(lbm::CellLaunch::box);
-    if (o.cells == "both" || o.cells == "fluid")
-        launches.push_back(lbm::CellLaunch::fluid_cells);
+    for (const lbm::CellLaunch launch :
+         {lbm::CellLaunch::box, lbm::CellLaunch::tiles_16x2, lbm::CellLaunch::tiles_8x4,
+          lbm::CellLaunch::fluid_cells}) {
+        const std::string name = launch_name(launch);
+        const bool in_both =
+            launch == lbm::CellLaunch::box || launch == lbm::CellLaunch::fluid_cells;
+        if (o.cells == name || o.cells == "all" || (o.cells == "both" && in_both))
+            launches.push_back(launch);
+    }
     if (precisions.empty())
         throw InputError("--precision", "is '" + o.precision + "'; allowed: fp32, fp64, both");
     if (kernels.empty())
         throw InputError("--kernel", "is '" + o.kernel + "'; allowed: specialised, generic, both");
     if (launches.empty())
-        throw InputError("--cells", "is '" + o.cells + "'; allowed: box, fluid, both");
+        throw InputError("--cells", "is '" + o.cells +
+                                        "'; allowed: box, tiles16, tiles8, fluid, both (box "
+                                        "and fluid), all");
     std::vector<lbm::WallStage> stages;
     if (o.wall_stage == "both" || o.wall_stage == "fused")
         stages.push_back(lbm::WallStage::fused);

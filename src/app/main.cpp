@@ -89,7 +89,9 @@ int main(int argc, char** argv)
     bench->add_option("--wall", bench_options.wall, "bounce-back | bouzidi");
     bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");
     bench->add_option("--cells", bench_options.cells,
-                      "threads launched: one per cell of the box, one per fluid cell, or both");
+                      "threads launched: box (a warp a row), tiles16 or tiles8 (a warp 16 x 2 or "
+                      "8 x 4 cells of the section), fluid (one per fluid cell), both (box and "
+                      "fluid), all");
     bench->add_option("--wall-stage", bench_options.wall_stage,
                       "wall rules in the fused kernel, in a pass over the cut links before it "
                       "(separate), or both");

@@ -41,7 +41,8 @@ void for_each_cell(Index n, F f)
 }
 
 /// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
-/// the box or per fluid cell (and solid cell that fills a sector) as the lattice asks.
+/// the box (in rows or in tiles) or per fluid cell (and solid cell that fills a sector) as
+/// the lattice asks.
 template <class Real, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
@@ -58,6 +59,30 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
             const std::uint32_t packed = nodes[j - s * n_fluid];
             const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
             const Index slice_node = x + nx * y;
+            cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+        });
+        return;
+    }
+    if (lattice.cell_launch() == CellLaunch::tiles_16x2 ||
+        lattice.cell_launch() == CellLaunch::tiles_8x4) {
+        // A warp a tile of tile_x x tile_y nodes, tiles in rows across the section; the
+        // tiles overhanging the section's edge leave their outer lanes idle.
+        const std::uint32_t tile_x = lattice.cell_launch() == CellLaunch::tiles_16x2 ? 16 : 8;
+        const std::uint32_t tile_y = 32 / tile_x;
+        const auto nx = static_cast<std::uint32_t>(lattice.shape().nx);
+        const auto ny = static_cast<std::uint32_t>(lattice.shape().ny);
+        const std::uint32_t tiles_x = (nx + tile_x - 1) / tile_x;
+        const std::uint32_t per_slice = 32 * tiles_x * ((ny + tile_y - 1) / tile_y);
+        for_each_cell<Real, WallRule>(n_slices * per_slice, [=] CAPFLOW_LAMBDA(Index i) {
+            const auto j = static_cast<std::uint32_t>(i);
+            const std::uint32_t s = j / per_slice, in_slice = j - s * per_slice;
+            const std::uint32_t tile = in_slice / 32, lane = in_slice % 32;
+            const std::uint32_t tile_row = tile / tiles_x;
+            const std::uint32_t x = (tile - tile_row * tiles_x) * tile_x + lane % tile_x;
+            const std::uint32_t y = tile_row * tile_y + lane / tile_x;
+            if (x >= nx || y >= ny)
+                return;
+            const Index slice_node = x + static_cast<Index>(nx) * y, z = first_slice + s;
             cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
         });
         return;

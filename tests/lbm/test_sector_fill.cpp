@@ -43,8 +43,9 @@ TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
 {
     using Real = TypeParam;
     const SliceBoundary boundary = disk();
-    for (const CellLaunch launch : {CellLaunch::box, CellLaunch::fluid_cells}) {
-        SCOPED_TRACE(launch == CellLaunch::box ? "box launch" : "fluid-cell launch");
+    for (const CellLaunch launch : {CellLaunch::box, CellLaunch::tiles_16x2, CellLaunch::tiles_8x4,
+                                    CellLaunch::fluid_cells}) {
+        SCOPED_TRACE("launch " + std::to_string(static_cast<int>(launch)));
         Lattice<Real> lattice(LatticeShape{nx, ny, nz, false}, boundary, false);
         lattice.set_cell_launch(launch);
         const auto n = static_cast<std::size_t>(lattice.n_cells());

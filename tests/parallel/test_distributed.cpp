@@ -255,21 +255,27 @@ void expect_same_state(const Simulation<double>& a, const Simulation<double>& b,
     EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
 }
 
-TEST(Distributed, OneThreadPerFluidCellGivesTheBoxLaunchBitwise)
+TEST(Distributed, TilesAndOneThreadPerFluidCellGiveTheBoxLaunchBitwise)
 {
-    // The two launches run the same cell update on the same cells: the fluid-cell list
-    // must cover every fluid cell of each slab (uneven slabs on 2 and 3 ranks), place
-    // each at its own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts),
-    // and, with a capsule, read the force field in the forced slices only. 120 steps
-    // move the capsule's reach by a slice at least, so the forced range changes.
+    // The launches run the same cell update on the same cells: the tiles and the
+    // fluid-cell list must cover every fluid cell of each slab (uneven slabs on 2 and 3
+    // ranks; the coarse section is not a whole number of 8 x 4 tiles), place each at its
+    // own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts), and, with a
+    // capsule, read the force field in the forced slices only. 120 steps move the
+    // capsule's reach by a slice at least, so the forced range changes.
     const io::Scene scene = io::parse_scene(coarse_capsule_tube, "launch.toml");
-    Simulation<double> box(scene), fluid_cells(scene);
-    fluid_cells.fluid().set_cell_launch(lbm::CellLaunch::fluid_cells);
-    for (int s = 0; s < 120; ++s) {
+    Simulation<double> box(scene);
+    for (int s = 0; s < 120; ++s)
         box.advance();
-        fluid_cells.advance();
+    for (const lbm::CellLaunch launch :
+         {lbm::CellLaunch::tiles_16x2, lbm::CellLaunch::tiles_8x4, lbm::CellLaunch::fluid_cells}) {
+        Simulation<double> other(scene);
+        other.fluid().set_cell_launch(launch);
+        for (int s = 0; s < 120; ++s)
+            other.advance();
+        expect_same_state(box, other,
+                          "the box launch and launch " + std::to_string(static_cast<int>(launch)));
     }
-    expect_same_state(box, fluid_cells, "the launches");
 }
 
 TEST(Distributed, TheWallPassGivesTheRulesInTheFusedKernelBitwise)

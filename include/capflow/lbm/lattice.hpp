@@ -21,10 +21,14 @@ struct SliceBoundary {
 };
 
 /// Which threads the fused step launches: one per cell of the box, the solid ones
-/// returning after reading their kind (or filling a sector), or one per fluid cell, from
-/// a list of the cross-section's fluid nodes and the solid ones that fill sectors (the
-/// tube's box is 21 % solid).
-enum class CellLaunch { box, fluid_cells };
+/// returning after reading their kind (or filling a sector), in rows (a warp: 32 cells of
+/// a row) or in tiles of the cross-section (a warp: 16 x 2 or 8 x 4 cells); or one per
+/// fluid cell, from a list of the cross-section's fluid nodes and the solid ones that fill
+/// sectors (the tube's box is 21 % solid). Tiles put fewer warps across the wall (on the
+/// paper's 80 x 80 section a row of 2.5 warps crosses it twice) and leave whole warps
+/// solid, which return at once; a row of a tile is 64 or 32 bytes in fp32, still whole
+/// sectors.
+enum class CellLaunch { box, tiles_16x2, tiles_8x4, fluid_cells };
 
 /// Where the fused step's wall rules run: in its pull, per boundary cell (fused), or in a
 /// pass over the cut links just before it (separate), whose results the step reads in
