@@ -2,7 +2,8 @@
 # The shortest useful device batch (about a minute, no build, no PyTorch): the carried
 # solver (.carry/gpu-bin) against the carried baseline (.carry/gpu-bin-base) on the
 # same card, for the fused TRT-Bouzidi kernel and the Fig. 5 capsule step in fp32 and
-# fp64, the first solver also with the other collision operators and wall rules, on the
+# fp64, the first solver also with the other collision operators and wall rules, the
+# other launches (tiles of the section, a thread per fluid cell; the Fig. 5 step too), on the
 # Fig. 2 scene and on the large lattice (the others with MRT and on the large lattice
 # too), then the CPU-GPU comparison of the capsule scene. The bandwidth limit is
 # PEAK_BANDWIDTH (B/s, read + write), by default 3.0e12 (the H100's measured copy rate);
@@ -37,8 +38,9 @@ solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
 for dir in "${solvers[@]}"; do
   echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
-  # The first solver also launches a thread per fluid cell (the box is the default) and
-  # runs the wall rules in a pass of their own (--wall-stage, from cb1c4e6 on).
+  # The first solver also launches the box in tiles and a thread per fluid cell (the box
+  # in rows is the default) and runs the wall rules in a pass of their own (--wall-stage,
+  # from cb1c4e6 on).
   cells=(--cells box) stages=(fused)
   [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells all --wall-stage both) stages=(fused separate)
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
@@ -84,6 +86,14 @@ for prec in fp32 fp64; do
   "${solvers[0]}/capflow" bench --scene "$work/fig5_euler_$prec.toml" "${timing[@]}" \
     --json "$out/bench-fig5-euler.jsonl" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" \
     | tee -a "$log"
+done
+# The Fig. 5 step with the box launched in tiles of the section (first solver).
+for prec in fp32 fp64; do
+  for cells in tiles8 tiles16; do
+    "${solvers[0]}/capflow" bench --scene "$work/fig5_$prec.toml" --cells $cells "${timing[@]}" \
+      --json "$out/bench-fig5-tiles.jsonl" 2>&1 | grep -E "^scene|^full step|^fluid only|^capsule" \
+      | tee -a "$log"
+  done
 done
 # The large lattice (51.5 M fluid cells) with the first solver only.
 "${solvers[0]}/capflow" bench --diameter 320 --length 640 --collision trt --wall bouzidi \

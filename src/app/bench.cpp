@@ -58,6 +58,10 @@ struct BenchResult {
     long cells = 0;
 };
 
+constexpr lbm::CellLaunch all_launches[] = {lbm::CellLaunch::box, lbm::CellLaunch::tiles_16x2,
+                                            lbm::CellLaunch::tiles_8x4,
+                                            lbm::CellLaunch::fluid_cells};
+
 const char* launch_name(lbm::CellLaunch launch)
 {
     switch (launch) {
@@ -125,6 +129,17 @@ lbm::WallStage scene_wall_stage(const BenchOptions& o)
                                          "'; allowed with --scene: fused, separate (one run each)");
 }
 
+/// The one launch a scene's step is timed with (--cells box | tiles16 | tiles8 | fluid).
+lbm::CellLaunch scene_cell_launch(const BenchOptions& o)
+{
+    for (const lbm::CellLaunch launch : all_launches)
+        if (o.cells == launch_name(launch))
+            return launch;
+    throw InputError("--cells", "is '" + o.cells +
+                                    "'; allowed with --scene: box, tiles16, tiles8, fluid (one "
+                                    "run each)");
+}
+
 /// Median seconds per call of `work` over o.repeats repeats of o.steps calls.
 template <class Work>
 double median_per_step(const BenchOptions& o, Work work)
@@ -147,8 +162,11 @@ template <class Real>
 int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostream& out,
                        std::ostream* json, BenchBaseline* baseline)
 {
+    const lbm::WallStage wall_stage = scene_wall_stage(o);
+    const lbm::CellLaunch launch = scene_cell_launch(o);
     Simulation<Real> sim(scene);
-    sim.fluid().set_wall_stage(scene_wall_stage(o));
+    sim.fluid().set_wall_stage(wall_stage);
+    sim.fluid().set_cell_launch(launch);
     parallel::Communicator& comm = sim.fluid().communicator();
     // Timings are the slowest rank's (a step ends when every rank's does).
     const auto slowest = [&](double t) {
@@ -193,12 +211,13 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;
     std::ostream null_stream(nullptr);
     std::ostream& shown = comm.is_root() ? out : null_stream;
-    fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}; wall rules {}\n", scene.name,
-               io::to_string(scene.numerics.precision), comm.size(), sim.fluid().n_fluid_cells(),
+    fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}; wall rules {}, {} launch\n",
+               scene.name, io::to_string(scene.numerics.precision), comm.size(),
+               sim.fluid().n_fluid_cells(),
                sim.capsule() ? fmt::format(", capsule of {} triangles",
                                            sim.capsule()->membrane().n_triangles())
                              : "",
-               o.wall_stage);
+               o.wall_stage, o.cells);
     fmt::print(shown, "{:<28} {:>12}\n", "stage", "ms per step");
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
     fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
@@ -246,14 +265,15 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
                              "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
                              "\"coupling_layout\": \"{}\", \"wall_stage\": \"{}\", "
+                             "\"launch\": \"{}\", "
                              "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
                              "\"step_per_stencil_cell_s\": {:.6e}, \"step_again_s\": {:.6e}, "
                              "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
                              capsule, halo, sim.fluid().halo_bytes(), mlups,
-                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage, step_in[0],
-                             capsule_in[0], step_in[1], step_again, capsule_in[1]);
+                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage, o.cells,
+                             step_in[0], capsule_in[0], step_in[1], step_again, capsule_in[1]);
     if (baseline) {
         BenchKey key{{"device", device},
                      {"scene", scene.name},
@@ -296,9 +316,7 @@ int bench(const BenchOptions& o, std::ostream& out)
     if (o.kernel == "both" || o.kernel == "generic")
         kernels.push_back(true);
     std::vector<lbm::CellLaunch> launches;
-    for (const lbm::CellLaunch launch :
-         {lbm::CellLaunch::box, lbm::CellLaunch::tiles_16x2, lbm::CellLaunch::tiles_8x4,
-          lbm::CellLaunch::fluid_cells}) {
+    for (const lbm::CellLaunch launch : all_launches) {
         const std::string name = launch_name(launch);
         const bool in_both =
             launch == lbm::CellLaunch::box || launch == lbm::CellLaunch::fluid_cells;

@@ -36,9 +36,9 @@ struct BenchOptions {
     std::string collision = "trt";
     std::string wall = "bouzidi";
     std::string kernel = "specialised"; ///< specialised | generic | both
-    std::string cells = "box";          ///< threads launched: box | fluid | both
-    std::string wall_stage = "fused";   ///< wall rules: fused | separate (a pass) | both
-    int steps = 100;                    ///< steps per timed repeat
+    std::string cells = "box"; ///< threads launched: box | tiles16 | tiles8 | fluid | both | all
+    std::string wall_stage = "fused"; ///< wall rules: fused | separate (a pass) | both
+    int steps = 100;                  ///< steps per timed repeat
     int repeats = 7;
     int warmup = 20;
     double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
