@@ -346,7 +346,7 @@ int bench(const BenchOptions& o, std::ostream& out)
     fmt::print(out, "device: {} ({})\n", device.name, device.backend);
     fmt::print(out, "lattice: {} D = {} cells, L = {} cells; {} collision, {} walls\n", o.shape,
                o.diameter, o.length, o.collision, o.wall);
-    fmt::print(out, "{:<12} {:<6} {:<9} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel",
+    fmt::print(out, "{:<12} {:<7} {:<9} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel",
                "cells", "walls", "prec", "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
     for (const std::string& precision : precisions)
         for (const bool generic : kernels)
@@ -358,7 +358,7 @@ int bench(const BenchOptions& o, std::ostream& out)
                                             : time_kernel<double>(o, scene, generic, cells, stage);
                     const double ratio = r.bandwidth / o.peak_bandwidth;
                     fmt::print(out,
-                               "{:<12} {:<6} {:<9} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} "
+                               "{:<12} {:<7} {:<9} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} "
                                "{:>7.1f}%\n",
                                r.kernel, r.launch, r.wall_stage, r.precision, 1e3 * r.median_s,
                                r.mlups, r.bytes_per_update, 1e-9 * r.bandwidth, 100.0 * ratio);
