@@ -10,9 +10,13 @@ window), with its range. The paper gives <r_c>/R ~ 0.2 for its Fig. 5 case; at R
 error of the lift moves it far. Writes equilibrium_study.md and, where matplotlib is,
 equilibrium_study.png (r_c/R against t*). A finished run of the same scene in DIR is
 read, not run again.
+--set SECTION.KEY=VALUE (repeatable) changes the base scene for every run (e.g.
+numerics.delta='"roma3"', flow.Re=15), and --tag names such a variant in the run
+directories, so that variants share one DIR.
 Usage: tools/equilibrium_study.py --capflow build/cpu/src/capflow --out DIR
        [--scene inputs/paper/fig5_ca0.05_A2.toml] [--cells 16] [--vmax 0.05 0.025]
        [--amplitude 2] [--t-end 150] [--window 100] [--precision fp32]
+       [--set SECTION.KEY=VALUE ...] [--tag NAME]
 """
 import argparse
 import re
@@ -31,6 +35,28 @@ def override(text, key, value):
     return pattern.sub(f"{key} = {value}", text, count=1)
 
 
+def set_key(text, assignment):
+    """The scene text with SECTION.KEY=VALUE applied: the key's line replaced where the
+    section has it, else added under the section's header (added with the section where
+    the scene has none)."""
+    target, _, value = assignment.partition("=")
+    section, _, key = target.partition(".")
+    if not key or not value:
+        raise SystemExit(f"--set wants SECTION.KEY=VALUE, got '{assignment}'")
+    header = f"[{section}]"
+    lines = text.splitlines()
+    if header not in lines:
+        return text.rstrip("\n") + f"\n\n{header}\n{key} = {value}\n"
+    start = lines.index(header) + 1
+    end = next((i for i in range(start, len(lines)) if lines[i].startswith("[")), len(lines))
+    for i in range(start, end):
+        if re.match(rf"^{key}\s*=", lines[i]):
+            lines[i] = f"{key} = {value}"
+            return "\n".join(lines) + "\n"
+    lines.insert(start, f"{key} = {value}")
+    return "\n".join(lines) + "\n"
+
+
 def window_statistics(t, r, d12, window):
     """Mean, min and max of r_c/R and the mean D12 over the last `window` t*."""
     begin = t[-1] - window
@@ -45,19 +71,24 @@ def main():
     parser.add_argument("--capflow", required=True)
     parser.add_argument("--out", required=True)
     parser.add_argument("--scene", default="inputs/paper/fig5_ca0.05_A2.toml")
-    parser.add_argument("--cells", type=int, nargs="+", default=[16], choices=[4, 8, 16])
+    parser.add_argument("--cells", type=int, nargs="+", default=[16], choices=[4, 8, 16, 24, 32])
     parser.add_argument("--vmax", type=float, nargs="+", default=[0.05, 0.025])
     parser.add_argument("--amplitude", type=float, nargs="+", default=[2.0])
     parser.add_argument("--t-end", type=float, default=150.0)
     parser.add_argument("--window", type=float, default=100.0)
     parser.add_argument("--precision", default="fp32", choices=["fp32", "fp64"])
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    parser.add_argument("--tag", default="")
     args = parser.parse_args()
     if args.window >= args.t_end:
         raise SystemExit("--window must be shorter than --t-end")
     base = Path(args.scene).read_text()
+    for assignment in args.set:
+        base = set_key(base, assignment)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    lines = [f"Base scene {args.scene}, {args.precision}; <r_c>/R over the last "
+    changes = f" with {', '.join(args.set)}" if args.set else ""
+    lines = [f"Base scene {args.scene}{changes}, {args.precision}; <r_c>/R over the last "
              f"{args.window:g} t* of {args.t_end:g}", "",
              "| cells per a0 | Vmax | A | steps | <r_c>/R | min - max | <D12> | wall [s] |",
              "|---|---|---|---|---|---|---|---|"]
@@ -65,7 +96,8 @@ def main():
     for cells in args.cells:
         for vmax in args.vmax:
             for amplitude in args.amplitude:
-                name = f"c{cells}_v{vmax:g}_A{amplitude:g}"
+                name = f"c{cells}_v{vmax:g}_A{amplitude:g}" + (f"_{args.tag}" if args.tag
+                                                                   else "")
                 text = base
                 for key, value in (("cells_per_a0", cells), ("mesh_level", mesh_level(cells)),
                                    ("max_velocity", vmax), ("pulsation_amplitude", amplitude),

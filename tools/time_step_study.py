@@ -52,8 +52,9 @@ progress_every = 1000.0
 
 def mesh_level(cells):
     # Membrane edges of about 1.2 lattice cells at every resolution (level 2 at 4 cells
-    # per a0): level 3 at 4 cells per a0 (0.6-cell edges) blows up at t* = 11.5.
-    return {4: 2, 8: 3, 16: 4}[cells]
+    # per a0): level 3 at 4 cells per a0 (0.6-cell edges) blows up at t* = 11.5. At 24
+    # cells level 5 (0.9-cell edges) is nearer 1.2 than level 4 (1.8).
+    return {4: 2, 8: 3, 16: 4, 24: 5, 32: 5}[cells]
 
 
 def reuse(out, name, text):

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The Fig. 5 equilibrium <r_c>/R (Re = 10, Ca = 0.05, A = 2) against the numerical
+# parameters, on the device with the carried solver (.carry/gpu-bin), each run to t* = 60
+# with <r_c>/R over t* 35-60 (the window every run of docs/validation.md's resolution
+# series has). The parts (arguments, in order):
+#   tau       resolution at fixed tau (diffusive scaling: tau = 0.8 is 4, 8, 16 cells per
+#             a0 at Vmax 0.05, 0.025, 0.0125; tau = 1.1 is 8 and 16 at 0.05 and 0.025)
+#             and tau at 16 cells (Vmax 0.0125 to 0.066, tau 0.8 to 2.08): 6-7 min
+#   variants  16 cells, Vmax 0.05: steady flow (A = 0), the Roma 3-point delta, MRT, BGK,
+#             Re = 15: 4 min
+#   fine      24 cells per a0 at tau = 1.7 (Vmax 0.0333, level-5 mesh): 5 min
+# Results: $OUT/equilibrium.tgz (every run's trajectory, summary and scene, and the
+# tables equilibrium_study.md), packed after each study.
+# Usage (repository root, GPU machine, .carry carried): tools/gpu-equilibrium.sh tau [...]
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${OUT:-out}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+work=$out/equilibrium
+mkdir -p "$work"
+export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+study() {
+    local dir=$1
+    shift
+    echo "=== $dir: $* ($(date +%T))"
+    python3 tools/equilibrium_study.py --capflow .carry/gpu-bin/capflow --out "$work/$dir" \
+        --t-end 60 --window 25 "$@"
+    tar czf "$out/equilibrium.tgz" -C "$work" . 2> /dev/null
+}
+nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
+for part in "$@"; do
+    case $part in
+    tau)
+        study tau --cells 4 --vmax 0.05
+        study tau --cells 8 --vmax 0.05 0.025
+        study tau --cells 16 --vmax 0.066 0.05 0.025 0.0125
+        ;;
+    variants)
+        study steady --cells 16 --vmax 0.05 --amplitude 0
+        study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
+        study mrt --cells 16 --vmax 0.05 --set 'numerics.collision="mrt"' --tag mrt
+        study bgk --cells 16 --vmax 0.05 --set 'numerics.collision="bgk"' --tag bgk
+        study re15 --cells 16 --vmax 0.05 --set flow.Re=15 --tag re15
+        ;;
+    fine) study fine --cells 24 --vmax 0.0333 ;;
+    *) echo "unknown part '$part' (tau, variants, fine)" >&2 ;;
+    esac
+done
+rm -rf "$work"
