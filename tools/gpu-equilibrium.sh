@@ -3,11 +3,13 @@
 # parameters, on the device with the carried solver (.carry/gpu-bin), each run to t* = 60
 # with <r_c>/R over t* 35-60 (the window every run of docs/validation.md's resolution
 # series has). The parts (arguments, in order):
+#   kernel    the Roma 3-point delta at 4, 8 and 16 cells per a0 (Vmax 0.05; the 4-point
+#             kernel's runs are the resolution series) and the steady flow (A = 0) at 16:
+#             2 min
 #   tau       resolution at fixed tau (diffusive scaling: tau = 0.8 is 4, 8, 16 cells per
 #             a0 at Vmax 0.05, 0.025, 0.0125; tau = 1.1 is 8 and 16 at 0.05 and 0.025)
 #             and tau at 16 cells (Vmax 0.0125 to 0.066, tau 0.8 to 2.08): 6-7 min
-#   variants  16 cells, Vmax 0.05: steady flow (A = 0), the Roma 3-point delta, MRT, BGK,
-#             Re = 15: 4 min
+#   variants  16 cells, Vmax 0.05: MRT, BGK, Re = 15: 3 min
 #   fine      24 cells per a0 at tau = 1.7 (Vmax 0.0333, level-5 mesh): 5 min
 # Results: $OUT/equilibrium.tgz (every run's trajectory, summary and scene, and the
 # tables equilibrium_study.md), packed after each study.
@@ -31,20 +33,22 @@ study() {
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
 for part in "$@"; do
     case $part in
+    kernel)
+        study roma3 --cells 4 8 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
+        study steady --cells 16 --vmax 0.05 --amplitude 0
+        ;;
     tau)
         study tau --cells 4 --vmax 0.05
         study tau --cells 8 --vmax 0.05 0.025
         study tau --cells 16 --vmax 0.066 0.05 0.025 0.0125
         ;;
     variants)
-        study steady --cells 16 --vmax 0.05 --amplitude 0
-        study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
         study mrt --cells 16 --vmax 0.05 --set 'numerics.collision="mrt"' --tag mrt
         study bgk --cells 16 --vmax 0.05 --set 'numerics.collision="bgk"' --tag bgk
         study re15 --cells 16 --vmax 0.05 --set flow.Re=15 --tag re15
         ;;
     fine) study fine --cells 24 --vmax 0.0333 ;;
-    *) echo "unknown part '$part' (tau, variants, fine)" >&2 ;;
+    *) echo "unknown part '$part' (kernel, tau, variants, fine)" >&2 ;;
     esac
 done
 rm -rf "$work"
