@@ -10,17 +10,25 @@
 #             a0 at Vmax 0.05, 0.025, 0.0125; tau = 1.1 is 8 and 16 at 0.05 and 0.025)
 #             and tau at 16 cells (Vmax 0.0125 to 0.066, tau 0.8 to 2.08): 6-7 min
 #   variants  16 cells, Vmax 0.05: MRT, BGK, Re = 15: 3 min
-#   fine      24 cells per a0 at tau = 1.7 (Vmax 0.0333, level-5 mesh): 5 min
+#   fine      the resolution series of docs/validation.md (4, 8, 16 cells per a0 at Vmax
+#             0.05) continued to 24 and 32 (7 and 16 M cells, level-5 mesh): 7-9 min
 # Results: $OUT/equilibrium.tgz (every run's trajectory, summary and scene, and the
-# tables equilibrium_study.md), packed after each study.
+# tables equilibrium_study.md), packed every 30 s and after each study, so that a call
+# stopped at its limit still returns the trajectories so far.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-equilibrium.sh tau [...]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
-work=$out/equilibrium
-mkdir -p "$work"
+work=$(mktemp -d)
+pack() {
+    local packed
+    packed=$(mktemp)
+    tar czf "$packed" -C "$work" . 2> /dev/null && mv "$packed" "$out/equilibrium.tgz"
+}
+(while sleep 30; do pack; done) &
+packer=$!
 export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 study() {
     local dir=$1
@@ -28,7 +36,7 @@ study() {
     echo "=== $dir: $* ($(date +%T))"
     python3 tools/equilibrium_study.py --capflow .carry/gpu-bin/capflow --out "$work/$dir" \
         --t-end 60 --window 25 "$@"
-    tar czf "$out/equilibrium.tgz" -C "$work" . 2> /dev/null
+    pack
 }
 nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
 for part in "$@"; do
@@ -47,8 +55,10 @@ for part in "$@"; do
         study bgk --cells 16 --vmax 0.05 --set 'numerics.collision="bgk"' --tag bgk
         study re15 --cells 16 --vmax 0.05 --set flow.Re=15 --tag re15
         ;;
-    fine) study fine --cells 24 --vmax 0.0333 ;;
+    fine) study fine --cells 24 32 --vmax 0.05 ;;
     *) echo "unknown part '$part' (kernel, tau, variants, fine)" >&2 ;;
     esac
 done
+kill $packer
+pack
 rm -rf "$work"
