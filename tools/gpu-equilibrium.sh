@@ -10,6 +10,9 @@
 #             a0 at Vmax 0.05, 0.025, 0.0125; tau = 1.1 is 8 and 16 at 0.05 and 0.025)
 #             and tau at 16 cells (Vmax 0.0125 to 0.066, tau 0.8 to 2.08): 6-7 min
 #   variants  16 cells, Vmax 0.05: MRT, BGK, Re = 15: 3 min
+#   mach      the paper's setting (16 cells per a0, 4-point kernel) at Vmax 0.025 and
+#             0.0125 (tau 1.1 and 0.8, peak Mach 0.13 and 0.065), then the 3-point kernel at
+#             Vmax 0.05: 5-6 min
 #   confirm   what the CPU's kernel series (docs/validation.md) asks of the GPU first: the
 #             3-point kernel at 16 cells per a0, then the 4-point one at 24 and 32 (the
 #             last may reach its limit before t* = 60 on an H100; the trajectory so far
@@ -59,12 +62,16 @@ for part in "$@"; do
         study bgk --cells 16 --vmax 0.05 --set 'numerics.collision="bgk"' --tag bgk
         study re15 --cells 16 --vmax 0.05 --set flow.Re=15 --tag re15
         ;;
+    mach)
+        study tau --cells 16 --vmax 0.025 0.0125
+        study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
+        ;;
     confirm)
         study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
         study fine --cells 24 32 --vmax 0.05
         ;;
     fine) study fine --cells 24 32 --vmax 0.05 ;;
-    *) echo "unknown part '$part' (confirm, kernel, tau, variants, fine)" >&2 ;;
+    *) echo "unknown part '$part' (mach, confirm, kernel, tau, variants, fine)" >&2 ;;
     esac
 done
 kill $packer
