@@ -10,9 +10,11 @@ window), with its range. The paper gives <r_c>/R ~ 0.2 for its Fig. 5 case; at R
 error of the lift moves it far. Writes equilibrium_study.md and, where matplotlib is,
 equilibrium_study.png (r_c/R against t*). A finished run of the same scene in DIR is
 read, not run again.
---set SECTION.KEY=VALUE (repeatable) changes the base scene for every run (e.g.
-numerics.delta='"roma3"', flow.Re=15), and --tag names such a variant in the run
-directories, so that variants share one DIR.
+--set SECTION.KEY=VALUE (repeatable) changes every run's scene after the study's own
+settings (e.g. numerics.delta='"roma3"', flow.Re=15, capsule.mesh_level=4 in place of
+the level the resolution picks); the keys the options set (cells_per_a0, max_velocity,
+pulsation_amplitude, t_star_end, precision) are refused. --tag names such a variant in
+the run directories, so that variants share one DIR.
 Usage: tools/equilibrium_study.py --capflow build/cpu/src/capflow --out DIR
        [--scene inputs/paper/fig5_ca0.05_A2.toml] [--cells 16] [--vmax 0.05 0.025]
        [--amplitude 2] [--t-end 150] [--window 100] [--precision fp32]
@@ -33,6 +35,10 @@ def override(text, key, value):
     if not pattern.search(text):
         raise SystemExit(f"scene has no key '{key}'")
     return pattern.sub(f"{key} = {value}", text, count=1)
+
+
+# Scene keys that the study's options set per run; --set may not change them.
+OPTION_KEYS = ("cells_per_a0", "max_velocity", "pulsation_amplitude", "t_star_end", "precision")
 
 
 def set_key(text, assignment):
@@ -82,9 +88,12 @@ def main():
     args = parser.parse_args()
     if args.window >= args.t_end:
         raise SystemExit("--window must be shorter than --t-end")
-    base = Path(args.scene).read_text()
     for assignment in args.set:
-        base = set_key(base, assignment)
+        key = assignment.partition("=")[0].partition(".")[2]
+        if key in OPTION_KEYS:
+            raise SystemExit(f"--set {assignment}: '{key}' is set by an option of this study "
+                             f"(--cells, --vmax, --amplitude, --t-end, --precision)")
+    base = Path(args.scene).read_text()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     changes = f" with {', '.join(args.set)}" if args.set else ""
@@ -105,6 +114,8 @@ def main():
                                    ("profile_every", args.t_end / 2),
                                    ("precision", f'"{args.precision}"')):
                     text = override(text, key, value)
+                for assignment in args.set:
+                    text = set_key(text, assignment)
                 rc, summary = reuse(out, name, text) or run(args.capflow, out, name, text)
                 if summary is None:
                     lines.append(f"| {cells} | {vmax:g} | {amplitude:g} | exit {rc} "
