@@ -58,31 +58,28 @@ struct BenchResult {
     long cells = 0;
 };
 
-constexpr lbm::CellLaunch all_launches[] = {lbm::CellLaunch::box, lbm::CellLaunch::tiles_16x2,
-                                            lbm::CellLaunch::tiles_8x4,
-                                            lbm::CellLaunch::fluid_cells};
+/// What the fused step runs over: the storage of the populations and, in the box, the
+/// threads launched.
+struct CellLayout {
+    const char* name;
+    lbm::PopulationStorage storage;
+    lbm::CellLaunch launch;
+};
 
-const char* launch_name(lbm::CellLaunch launch)
-{
-    switch (launch) {
-    case lbm::CellLaunch::box:
-        return "box";
-    case lbm::CellLaunch::tiles_16x2:
-        return "tiles16";
-    case lbm::CellLaunch::tiles_8x4:
-        return "tiles8";
-    case lbm::CellLaunch::fluid_cells:
-        return "fluid";
-    }
-    return "?";
-}
+constexpr CellLayout all_layouts[] = {
+    {"box", lbm::PopulationStorage::box, lbm::CellLaunch::box},
+    {"tiles16", lbm::PopulationStorage::box, lbm::CellLaunch::tiles_16x2},
+    {"tiles8", lbm::PopulationStorage::box, lbm::CellLaunch::tiles_8x4},
+    {"fluid", lbm::PopulationStorage::box, lbm::CellLaunch::fluid_cells},
+    {"sparse", lbm::PopulationStorage::sparse, lbm::CellLaunch::box}};
 
 template <class Real>
-BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool generic,
-                        lbm::CellLaunch cells, lbm::WallStage stage)
+BenchResult time_kernel(const BenchOptions& o, io::Scene scene, bool generic,
+                        const CellLayout& cells, lbm::WallStage stage)
 {
+    scene.numerics.storage = cells.storage;
     FluidSimulation<Real> sim(scene, generic);
-    sim.set_cell_launch(cells);
+    sim.set_cell_launch(cells.launch);
     sim.set_wall_stage(stage);
     for (int s = 0; s < o.warmup; ++s)
         sim.advance();
@@ -97,7 +94,7 @@ BenchResult time_kernel(const BenchOptions& o, const io::Scene& scene, bool gene
     std::sort(per_step.begin(), per_step.end());
     BenchResult result;
     result.kernel = generic ? "generic" : "specialised";
-    result.launch = launch_name(cells);
+    result.launch = cells.name;
     result.wall_stage = stage == lbm::WallStage::separate ? "separate" : "fused";
     result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
     result.median_s = per_step[per_step.size() / 2];
@@ -129,15 +126,17 @@ lbm::WallStage scene_wall_stage(const BenchOptions& o)
                                          "'; allowed with --scene: fused, separate (one run each)");
 }
 
-/// The one launch a scene's step is timed with (--cells box | tiles16 | tiles8 | fluid).
-lbm::CellLaunch scene_cell_launch(const BenchOptions& o)
+/// The one layout a scene's step is timed with (--cells box | tiles16 | tiles8 | fluid |
+/// sparse).
+CellLayout scene_cell_layout(const BenchOptions& o, const io::Scene& scene)
 {
-    for (const lbm::CellLaunch launch : all_launches)
-        if (o.cells == launch_name(launch))
-            return launch;
+    const std::string cells = o.cells.empty() ? io::to_string(scene.numerics.storage) : o.cells;
+    for (const CellLayout& layout : all_layouts)
+        if (cells == layout.name)
+            return layout;
     throw InputError("--cells", "is '" + o.cells +
-                                    "'; allowed with --scene: box, tiles16, tiles8, fluid (one "
-                                    "run each)");
+                                    "'; allowed with --scene: box, tiles16, tiles8, fluid, "
+                                    "sparse (one run each)");
 }
 
 /// Median seconds per call of `work` over o.repeats repeats of o.steps calls.
@@ -159,14 +158,15 @@ double median_per_step(const BenchOptions& o, Work work)
 /// The stages of a scene's step timed apart: the whole step, the fluid alone and the
 /// capsule's coupling alone (interpolation, advance, membrane forces, spreading).
 template <class Real>
-int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostream& out,
+int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out,
                        std::ostream* json, BenchBaseline* baseline)
 {
     const lbm::WallStage wall_stage = scene_wall_stage(o);
-    const lbm::CellLaunch launch = scene_cell_launch(o);
+    const CellLayout layout = scene_cell_layout(o, scene);
+    scene.numerics.storage = layout.storage;
     Simulation<Real> sim(scene);
     sim.fluid().set_wall_stage(wall_stage);
-    sim.fluid().set_cell_launch(launch);
+    sim.fluid().set_cell_launch(layout.launch);
     parallel::Communicator& comm = sim.fluid().communicator();
     // Timings are the slowest rank's (a step ends when every rank's does).
     const auto slowest = [&](double t) {
@@ -217,7 +217,7 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                sim.capsule() ? fmt::format(", capsule of {} triangles",
                                            sim.capsule()->membrane().n_triangles())
                              : "",
-               o.wall_stage, o.cells);
+               o.wall_stage, layout.name);
     fmt::print(shown, "{:<28} {:>12}\n", "stage", "ms per step");
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.1f} MLUPS)\n", "full step", 1e3 * step, mlups);
     fmt::print(shown, "{:<28} {:>12.4f}\n", "fluid only", 1e3 * fluid);
@@ -272,8 +272,9 @@ int bench_scene_stages(const BenchOptions& o, const io::Scene& scene, std::ostre
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
                              capsule, halo, sim.fluid().halo_bytes(), mlups,
-                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage, o.cells,
-                             step_in[0], capsule_in[0], step_in[1], step_again, capsule_in[1]);
+                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage,
+                             layout.name, step_in[0], capsule_in[0], step_in[1], step_again,
+                             capsule_in[1]);
     if (baseline) {
         BenchKey key{{"device", device},
                      {"scene", scene.name},
@@ -315,13 +316,13 @@ int bench(const BenchOptions& o, std::ostream& out)
         kernels.push_back(false);
     if (o.kernel == "both" || o.kernel == "generic")
         kernels.push_back(true);
-    std::vector<lbm::CellLaunch> launches;
-    for (const lbm::CellLaunch launch : all_launches) {
-        const std::string name = launch_name(launch);
-        const bool in_both =
-            launch == lbm::CellLaunch::box || launch == lbm::CellLaunch::fluid_cells;
-        if (o.cells == name || o.cells == "all" || (o.cells == "both" && in_both))
-            launches.push_back(launch);
+    std::vector<CellLayout> launches;
+    for (const CellLayout& layout : all_layouts) {
+        const std::string name = layout.name;
+        const bool in_both = name == "box" || name == "sparse";
+        const std::string cells = o.cells.empty() ? "box" : o.cells;
+        if (cells == name || cells == "all" || (cells == "both" && in_both))
+            launches.push_back(layout);
     }
     if (precisions.empty())
         throw InputError("--precision", "is '" + o.precision + "'; allowed: fp32, fp64, both");
@@ -329,8 +330,8 @@ int bench(const BenchOptions& o, std::ostream& out)
         throw InputError("--kernel", "is '" + o.kernel + "'; allowed: specialised, generic, both");
     if (launches.empty())
         throw InputError("--cells", "is '" + o.cells +
-                                        "'; allowed: box, tiles16, tiles8, fluid, both (box "
-                                        "and fluid), all");
+                                        "'; allowed: box, tiles16, tiles8, fluid, sparse, "
+                                        "both (box and sparse), all");
     std::vector<lbm::WallStage> stages;
     if (o.wall_stage == "both" || o.wall_stage == "fused")
         stages.push_back(lbm::WallStage::fused);
@@ -350,7 +351,7 @@ int bench(const BenchOptions& o, std::ostream& out)
                "cells", "walls", "prec", "step [ms]", "MLUPS", "B/cell", "GB/s", "of peak");
     for (const std::string& precision : precisions)
         for (const bool generic : kernels)
-            for (const lbm::CellLaunch cells : launches)
+            for (const CellLayout& cells : launches)
                 for (const lbm::WallStage stage : stages) {
                     const io::Scene scene = bench_scene(o, precision);
                     const BenchResult r =

@@ -52,8 +52,8 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
       m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
       m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
       m_lattice(lattice_shape(m_channel, m_slabs), slice_boundary(m_links),
-                generic_kernel || scene.capsule.has_value()),
-      m_halo(m_comm, m_slabs, static_cast<Index>(m_channel.nx) * m_channel.ny)
+                generic_kernel || scene.capsule.has_value(), scene.numerics.storage),
+      m_halo(m_comm, m_slabs, m_lattice.stored_per_slice())
 {
     const io::NumericsScene& n = scene.numerics;
     m_inputs.rates = lbm::make_collision_rates<Real>(n.collision, m_units.tau, n.trt_magic);
@@ -78,7 +78,12 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     m_stages.push_back("fluid: " +
                        lbm::stream_collide_name(n.collision, scene.channel.wall, with_force_field,
                                                 generic_kernel) +
-                       " in " + io::to_string(n.precision));
+                       " in " + io::to_string(n.precision) + ", " +
+                       (n.storage == lbm::PopulationStorage::sparse
+                            ? std::to_string(m_lattice.stored_per_slice()) + " of " +
+                                  std::to_string(m_channel.nx * m_channel.ny) +
+                                  " cells a slice stored (sparse)"
+                            : std::string("every cell of the box stored")));
     m_stages.push_back("walls: " + io::to_string(scene.channel.wall) + " on " +
                        std::to_string(m_n_links_slice) + " cut links per slice");
     m_mass_correction = scene.channel.wall == lbm::WallRuleKind::bouzidi;

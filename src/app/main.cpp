@@ -89,9 +89,11 @@ int main(int argc, char** argv)
     bench->add_option("--wall", bench_options.wall, "bounce-back | bouzidi");
     bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");
     bench->add_option("--cells", bench_options.cells,
-                      "threads launched: box (a warp a row), tiles16 or tiles8 (a warp 16 x 2 or "
-                      "8 x 4 cells of the section), fluid (one per fluid cell), both (box and "
-                      "fluid), all");
+                      "cells stored and threads launched: box (every cell stored, a warp a "
+                      "row), tiles16 or tiles8 (a warp 16 x 2 or 8 x 4 cells of the section), "
+                      "fluid (a thread per fluid cell), sparse (only the rows' runs of fluid "
+                      "cells stored, a thread each), both (box and sparse), all; default box, "
+                      "with --scene the scene's numerics.storage");
     bench->add_option("--wall-stage", bench_options.wall_stage,
                       "wall rules in the fused kernel, in a pass over the cut links before it "
                       "(separate), or both");

@@ -214,6 +214,9 @@ NumericsScene read_numerics(SectionReader& r, bool with_capsule)
     n.trt_magic = r.number("trt_magic", n.trt_magic, 0.0, 1.0, true);
     n.precision = r.choice("precision", "fp64", {"fp32", "fp64"}) == "fp32" ? Precision::fp32
                                                                             : Precision::fp64;
+    n.storage = r.choice("storage", "box", {"box", "sparse"}) == "sparse"
+                    ? lbm::PopulationStorage::sparse
+                    : lbm::PopulationStorage::box;
     // The coupling keys are unused, hence refused, without a capsule.
     if (with_capsule) {
         const std::string delta = r.choice("delta", "peskin4", {"peskin4", "roma3", "linear2"});
@@ -343,6 +346,11 @@ std::string to_string(lbm::WallRuleKind kind)
 std::string to_string(membrane::LawKind law)
 {
     return law == membrane::LawKind::skalak ? "skalak" : "neo-hookean";
+}
+
+std::string to_string(lbm::PopulationStorage storage)
+{
+    return storage == lbm::PopulationStorage::sparse ? "sparse" : "box";
 }
 
 std::string to_string(ibm::DeltaKind delta)

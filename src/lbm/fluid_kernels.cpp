@@ -38,16 +38,20 @@ std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool
 
 namespace {
 
-/// Moments of a fluid cell with the half-force correction of the uniform force (bx, by,
-/// bz) plus the force field where there is one.
+/// Moments of the fluid node `node` of slice z, box cell `cell`, with the half-force
+/// correction of the uniform force (bx, by, bz) plus the force field where there is one.
 template <class Real>
 CAPFLOW_HD inline Moments<Real> cell_moments(const Real* f, const LatticeView<Real>& v,
                                              const Real* force, Real bx, Real by, Real bz,
-                                             Index cell)
+                                             Index cell, Index node, Index z)
 {
-    const Index n = v.n_cells;
+    const Index n = v.shape.n_cells();
+    // A rank holds fewer than 2^32 cells: 32-bit divisions.
+    const auto nx = static_cast<std::uint32_t>(v.shape.nx),
+               node32 = static_cast<std::uint32_t>(node);
+    const std::uint32_t y = node32 / nx, x = node32 - y * nx;
     Real g[n_velocities];
-    pull<RuntimeWallRule>(f, v, cell, g);
+    pull<RuntimeWallRule>(f, v, v.stored_cell(x, y, z), CellPlace{x, y, z, node}, g);
     if (force != nullptr) {
         bx += force[cell];
         by += force[n + cell];
@@ -67,14 +71,14 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
     const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
     for_each(lattice.n_cells(), [=] CAPFLOW_LAMBDA(Index cell) {
-        const Index n = v.n_cells;
-        const Index slice_node = cell % v.shape.n_slice();
+        const Index n = v.shape.n_cells(), n_slice = v.shape.n_slice();
+        const Index z = cell / n_slice, slice_node = cell - z * n_slice;
         if (v.kind[slice_node] == 0) {
             density_deviation[cell] = 0;
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
             return;
         }
-        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell);
+        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell, slice_node, z);
         density_deviation[cell] = m.density_deviation;
         velocity[cell] = m.ux;
         velocity[n + cell] = m.uy;
@@ -98,7 +102,7 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
         n_z = nz;
     }
     for_each(rect.n_nodes() * n_z, [=] CAPFLOW_LAMBDA(Index i) {
-        const Index n = v.n_cells;
+        const Index n = v.shape.n_cells();
         // A rank holds fewer than 2^32 cells: 32-bit divisions.
         const SliceRect::Place p = rect.place(static_cast<std::uint32_t>(i), nx);
         int k = (z_first + static_cast<int>(p.slice)) % nz;
@@ -110,7 +114,7 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
             velocity[cell] = velocity[n + cell] = velocity[2 * n + cell] = 0;
             return;
         }
-        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell);
+        const Moments<Real> m = cell_moments(f, v, force, bx, by, bz, cell, slice_node, k);
         velocity[cell] = m.ux;
         velocity[n + cell] = m.uy;
         velocity[2 * n + cell] = m.uz;
@@ -159,11 +163,18 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
         throw Error("initialise_equilibrium: the velocity slice does not match the lattice");
     Real* f = lattice.populations();
     const Real* uz = uz_slice.data();
-    const Index n = lattice.n_cells(), n_slice = lattice.shape().n_slice();
+    const Index n = lattice.n_stored(), per_slice = lattice.stored_per_slice();
+    const Index nx = lattice.shape().nx;
+    // The slice node of each stored cell of a slice (the sparse storage), or none (the box).
+    const std::uint32_t* nodes =
+        lattice.storage() == PopulationStorage::sparse ? lattice.stored_slice_nodes() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
     for_each(n, [=] CAPFLOW_LAMBDA(Index cell) {
-        Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by,
-                        uz[cell % n_slice] - Real(0.5) * bz};
+        const Index in_slice = cell % per_slice;
+        const Index node = nodes == nullptr
+                               ? in_slice
+                               : (nodes[in_slice] & 0xffffu) + nx * (nodes[in_slice] >> 16);
+        Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by, uz[node] - Real(0.5) * bz};
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
             f[q * n + cell] = equilibrium_shifted(q, m);
@@ -177,14 +188,16 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
     const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
     const Index n_slice = v.shape.n_slice();
+    const Index nx = v.shape.nx;
     return segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_LAMBDA(Index slice, Index node) {
         if (v.kind[node] == 0)
             return 0.0;
-        const Index cell = (first_slice + slice) * n_slice + node;
+        const Index y = node / nx;
+        const Index cell = v.stored_cell(node - y * nx, y, first_slice + slice);
         double sum = 0.0;
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
-            sum += static_cast<double>(f[q * v.n_cells + cell] + v.shift(q));
+            sum += static_cast<double>(f[q * v.n_stored + cell] + v.shift(q));
         return sum;
     });
 }

@@ -4,6 +4,8 @@
 #include "capflow/core/launch.hpp"
 #include "capflow/lbm/d3q19.hpp"
 
+#include <algorithm>
+
 namespace capflow::lbm {
 
 namespace {
@@ -90,6 +92,46 @@ std::vector<std::uint8_t> sector_fill_masks(const SliceBoundary& b, std::uint32_
     return fill;
 }
 
+/// The sparse storage's tables (PopulationStorage::sparse): per row the run from its
+/// first to its last fluid node (a periodic channel's rows whole, so that the box's wrap
+/// in x holds), the runs one after the other.
+struct SparseRows {
+    std::vector<std::int32_t> row_start; ///< ny + 2: row y at y + 1 (LatticeView::row_start)
+    std::vector<std::int32_t> node_slot; ///< per slice node its stored cell, -1: none
+    std::vector<std::uint32_t> nodes;    ///< per stored cell of a slice, x | y << 16
+};
+
+SparseRows sparse_rows(const LatticeShape& shape, const SliceBoundary& b)
+{
+    SparseRows rows;
+    rows.row_start.assign(static_cast<std::size_t>(shape.ny + 2), 0);
+    rows.node_slot.assign(static_cast<std::size_t>(shape.n_slice()), -1);
+    std::int32_t stored = 0;
+    for (Index y = 0; y < shape.ny; ++y) {
+        Index first = shape.nx, last = -1;
+        for (Index x = 0; x < shape.nx; ++x)
+            if (b.kind[static_cast<std::size_t>(x + shape.nx * y)] != 0) {
+                first = std::min(first, x);
+                last = x;
+            }
+        if (last >= 0 && shape.periodic_x) {
+            first = 0;
+            last = shape.nx - 1;
+        }
+        // A row without fluid is never a neighbour's source; its start is only read for
+        // the difference of two starts, which no held cell then uses.
+        rows.row_start[static_cast<std::size_t>(y + 1)] =
+            stored - static_cast<std::int32_t>(last >= 0 ? first : 0);
+        for (Index x = first; x <= last; ++x) {
+            rows.node_slot[static_cast<std::size_t>(x + shape.nx * y)] = stored++;
+            rows.nodes.push_back(static_cast<std::uint32_t>(x | (y << 16)));
+        }
+    }
+    rows.row_start.front() = rows.row_start[1];
+    rows.row_start.back() = rows.row_start[static_cast<std::size_t>(shape.ny)];
+    return rows;
+}
+
 template <class Real>
 std::vector<Real> to_real(const std::vector<double>& values)
 {
@@ -100,8 +142,8 @@ std::vector<Real> to_real(const std::vector<double>& values)
 
 template <class Real>
 Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
-                       bool with_force_field)
-    : m_shape(shape), m_kind(boundary.kind), m_link_mask(boundary.link_mask),
+                       bool with_force_field, PopulationStorage storage)
+    : m_shape(shape), m_storage(storage), m_kind(boundary.kind), m_link_mask(boundary.link_mask),
       m_link_offset(boundary.link_offset), m_link_fraction(to_real<Real>(boundary.fraction)),
       m_link_wall_term(wall_terms<Real>(boundary))
 {
@@ -113,9 +155,22 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                     " cells on one rank, at most 2^32 - 1 are allowed: lower "
                     "channel.cells_per_a0, channel.radius_over_a0 or channel.length_over_a0, "
                     "or run on more ranks");
+    // The sparse storage shares no sector with a solid cell outside its runs: it fills
+    // none (a solid node inside a run, of a channel that is not convex, is left as it is).
     const std::vector<std::uint8_t> sector_fill =
-        sector_fill_masks(boundary, sector_populations<Real>);
+        storage == PopulationStorage::sparse
+            ? std::vector<std::uint8_t>(boundary.kind.size(), 0)
+            : sector_fill_masks(boundary, sector_populations<Real>);
     m_sector_fill = DeviceBuffer<std::uint8_t>(sector_fill);
+    if (storage == PopulationStorage::sparse) {
+        SparseRows rows = sparse_rows(shape, boundary);
+        m_stored_per_slice = static_cast<Index>(rows.nodes.size());
+        m_node_slot = std::move(rows.node_slot);
+        m_row_start = DeviceBuffer<std::int32_t>(rows.row_start);
+        m_stored_nodes = DeviceBuffer<std::uint32_t>(rows.nodes);
+    } else {
+        m_stored_per_slice = shape.n_slice();
+    }
     m_launched_nodes =
         DeviceBuffer<std::uint32_t>(packed_launched_nodes(shape, boundary, sector_fill));
     const LinkTables links = link_tables(boundary);
@@ -126,8 +181,9 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
     m_link_pass_order = DeviceBuffer<std::uint32_t>(links.pass_order);
     m_wall_incoming = DeviceBuffer<Real>(links.node.size() * static_cast<std::size_t>(shape.nz));
     const auto n = static_cast<std::size_t>(shape.n_cells());
-    m_f[0] = DeviceBuffer<Real>(n_velocities * n);
-    m_f[1] = DeviceBuffer<Real>(n_velocities * n);
+    const auto n_held = static_cast<std::size_t>(n_stored());
+    m_f[0] = DeviceBuffer<Real>(n_velocities * n_held);
+    m_f[1] = DeviceBuffer<Real>(n_velocities * n_held);
     if (with_force_field) {
         m_force = DeviceBuffer<Real>(3 * n);
         fill(m_force.data(), static_cast<Index>(3 * n), Real(0));
@@ -139,7 +195,11 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
 {
     LatticeView<Real> v;
     v.shape = m_shape;
-    v.n_cells = m_shape.n_cells();
+    v.n_stored = n_stored();
+    if (m_storage == PopulationStorage::sparse) {
+        v.row_start = m_row_start.data();
+        v.stored_per_slice = m_stored_per_slice;
+    }
     v.kind = m_kind.data();
     v.link_mask = m_link_mask.data();
     v.link_offset = m_link_offset.data();
@@ -158,6 +218,50 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     for (int q : {0, 1, 7}) // one velocity of each weight class
         v.population_shift[q == 0 ? 0 : q == 1 ? 1 : 2] = population_shift(q);
     return v;
+}
+
+template <class Real>
+std::vector<Real> Lattice<Real>::populations_to_host() const
+{
+    std::vector<Real> stored = m_f[m_current].to_host();
+    if (m_storage == PopulationStorage::box)
+        return stored;
+    const auto n = static_cast<std::size_t>(n_cells()),
+               n_held = static_cast<std::size_t>(n_stored());
+    const auto n_slice = static_cast<std::size_t>(m_shape.n_slice());
+    const auto per_slice = static_cast<std::size_t>(m_stored_per_slice);
+    std::vector<Real> box(n_velocities * n, Real(0));
+    for (std::size_t q = 0; q < n_velocities; ++q)
+        for (std::size_t z = 0; z < static_cast<std::size_t>(m_shape.nz); ++z)
+            for (std::size_t node = 0; node < n_slice; ++node)
+                if (const std::int32_t slot = m_node_slot[node]; slot >= 0)
+                    box[q * n + z * n_slice + node] =
+                        stored[q * n_held + z * per_slice + static_cast<std::size_t>(slot)];
+    return box;
+}
+
+template <class Real>
+void Lattice<Real>::load_populations(const std::vector<Real>& host)
+{
+    m_density_shift = 0.0;
+    if (m_storage == PopulationStorage::box) {
+        m_f[m_current].copy_from_host(host);
+        return;
+    }
+    const auto n = static_cast<std::size_t>(n_cells()),
+               n_held = static_cast<std::size_t>(n_stored());
+    if (host.size() != n_velocities * n)
+        throw Error("Lattice: the populations to load do not match the box");
+    const auto n_slice = static_cast<std::size_t>(m_shape.n_slice());
+    const auto per_slice = static_cast<std::size_t>(m_stored_per_slice);
+    std::vector<Real> stored(n_velocities * n_held, Real(0));
+    for (std::size_t q = 0; q < n_velocities; ++q)
+        for (std::size_t z = 0; z < static_cast<std::size_t>(m_shape.nz); ++z)
+            for (std::size_t node = 0; node < n_slice; ++node)
+                if (const std::int32_t slot = m_node_slot[node]; slot >= 0)
+                    stored[q * n_held + z * per_slice + static_cast<std::size_t>(slot)] =
+                        host[q * n + z * n_slice + node];
+    m_f[m_current].copy_from_host(stored);
 }
 
 template class Lattice<float>;

@@ -40,26 +40,31 @@ void for_each_cell(Index n, F f)
     for_each<Shape::min_blocks, Shape::block_threads>(n, f);
 }
 
-/// Launches `cell` over the slices first_slice .. + n_slices - 1, one thread per cell of
-/// the box (in rows or in tiles) or per fluid cell (and solid cell that fills a sector) as
-/// the lattice asks.
+/// Launches `cell` over the slices first_slice .. + n_slices - 1: in the sparse storage
+/// one thread per stored cell; in the box one per cell (in rows or in tiles) or per fluid
+/// cell (and solid cell that fills a sector) as the lattice asks.
 template <class Real, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
     const Index n_slice = lattice.shape().n_slice();
-    if (lattice.cell_launch() == CellLaunch::fluid_cells) {
-        // One thread per fluid cell and per solid cell that fills a sector: slice s of the
-        // range, the j-th node of the list (the same in every slice), x and y packed.
-        const std::uint32_t* nodes = lattice.launched_slice_nodes();
-        const auto n_fluid = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
+    const bool sparse = lattice.storage() == PopulationStorage::sparse;
+    if (sparse || lattice.cell_launch() == CellLaunch::fluid_cells) {
+        // Slice s of the range, the j-th node of the slice's list (the same in every
+        // slice), x and y packed: the stored cell j of the slice in the sparse storage, a
+        // cell of the box otherwise.
+        const std::uint32_t* nodes =
+            sparse ? lattice.stored_slice_nodes() : lattice.launched_slice_nodes();
+        const auto n_listed = static_cast<std::uint32_t>(sparse ? lattice.stored_per_slice()
+                                                                : lattice.n_launched_slice_nodes());
         const Index nx = lattice.shape().nx;
-        for_each_cell<Real, WallRule>(n_slices * n_fluid, [=] CAPFLOW_LAMBDA(Index i) {
+        for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
-            const std::uint32_t s = j / n_fluid;
-            const std::uint32_t packed = nodes[j - s * n_fluid];
+            const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
+            const std::uint32_t packed = nodes[listed];
             const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
             const Index slice_node = x + nx * y;
-            cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
+            const Index stored = sparse ? listed + n_listed * z : slice_node + n_slice * z;
+            cell.at(stored, CellPlace{x, y, z, slice_node});
         });
         return;
     }

@@ -3,6 +3,7 @@
 // channel alone (Communicator::self) as the reference.
 #include "capflow/app/simulation.hpp"
 #include "capflow/core/device_memory.hpp"
+#include "capflow/geometry/wall_links.hpp"
 #include "capflow/io/scene.hpp"
 
 #include <gtest/gtest.h>
@@ -309,6 +310,109 @@ t_star_end = 1.0
         expect_same_state(fused, separate,
                           "the wall stages, " + io::to_string(scene.channel.wall) + " walls");
     }
+}
+
+/// Whether two runs hold the same populations in every fluid cell (the storages differ in
+/// what solid cells hold), the same velocity there and the same membrane nodes, bit for bit.
+void expect_same_fluid(const Simulation<double>& a, const Simulation<double>& b,
+                       const std::string& between)
+{
+    const geometry::WallLinks links = geometry::build_wall_links(a.fluid().channel());
+    const std::size_t n_slice = links.kind.size();
+    const std::vector<double> f = a.fluid().slab_populations();
+    const std::vector<double> g = b.fluid().slab_populations();
+    ASSERT_EQ(f.size(), g.size());
+    std::size_t differing = 0, compared = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        if (links.kind[i % n_slice] != 0) {
+            differing += f[i] != g[i];
+            ++compared;
+        }
+    EXPECT_GT(compared, 0u);
+    EXPECT_EQ(differing, 0u) << "populations differing between " << between;
+    const std::vector<double> u = a.fluid().velocity_to_host(), w = b.fluid().velocity_to_host();
+    ASSERT_EQ(u.size(), w.size());
+    differing = 0;
+    for (std::size_t i = 0; i < u.size(); ++i)
+        differing += u[i] != w[i];
+    EXPECT_EQ(differing, 0u) << "velocities differing between " << between;
+    if (!a.capsule())
+        return;
+    const std::vector<Vec3> x = a.capsule()->positions(), y = b.capsule()->positions();
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
+    EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
+}
+
+TEST(Distributed, SparseStorageGivesTheBoxBitwise)
+{
+    // Only the runs of fluid cells of each row stored: the same pulls from other addresses.
+    // The tube with a capsule (Bouzidi links of both branches at the wall, the force field
+    // in the forced slices, the interpolation's velocity, a mass correction at step 64),
+    // the uneven slabs on 2 and 3 ranks (the halo of the stored cells), the periodic end
+    // on one; then with the wall pass; then plates (rows whole, periodic in x, moving
+    // bounce-back walls).
+    const std::string sheared_plates = R"(
+[channel]
+shape = "plates"
+radius_over_a0 = 1.5
+width_over_a0 = 1.25
+length_over_a0 = 2.0
+cells_per_a0 = 4
+wall = "bounce-back"
+[flow]
+drive = "shear"
+Re = 1.0
+max_velocity = 0.02
+[run]
+t_star_end = 1.0
+)";
+    for (const std::string& text : {std::string(coarse_capsule_tube), sheared_plates})
+        for (const lbm::WallStage stage : {lbm::WallStage::fused, lbm::WallStage::separate}) {
+            io::Scene scene = io::parse_scene(text, "storage.toml");
+            Simulation<double> box(scene);
+            scene.numerics.storage = lbm::PopulationStorage::sparse;
+            Simulation<double> sparse(scene);
+            box.fluid().set_wall_stage(stage);
+            sparse.fluid().set_wall_stage(stage);
+            for (int s = 0; s < 120; ++s) {
+                box.advance();
+                sparse.advance();
+            }
+            expect_same_fluid(box, sparse,
+                              "the box and the sparse storage, " + to_string(scene.channel.shape) +
+                                  (stage == lbm::WallStage::separate ? ", wall pass" : ""));
+        }
+}
+
+TEST(Distributed, SparseStorageRestartsFromTheBoxsSlab)
+{
+    // A checkpoint holds the box layout: a sparse run restored from a box run's slab (and
+    // its own) continues as the box run does.
+    io::Scene scene = io::parse_scene(coarse_capsule_tube, "restart.toml");
+    scene.capsule.reset();
+    FluidSimulation<double> box(scene);
+    for (int s = 0; s < 70; ++s)
+        box.advance();
+    scene.numerics.storage = lbm::PopulationStorage::sparse;
+    FluidSimulation<double> sparse(scene);
+    sparse.restore(box.slab_populations(), box.step(), box.target_mass());
+    FluidSimulation<double> again(scene);
+    again.restore(sparse.slab_populations(), sparse.step(), sparse.target_mass());
+    for (int s = 0; s < 70; ++s) {
+        box.advance();
+        sparse.advance();
+        again.advance();
+    }
+    const geometry::WallLinks links = geometry::build_wall_links(box.channel());
+    const std::vector<double> f = box.slab_populations(), g = sparse.slab_populations(),
+                              h = again.slab_populations();
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        if (links.kind[i % links.kind.size()] != 0)
+            differing += (f[i] != g[i]) + (f[i] != h[i]);
+    EXPECT_EQ(differing, 0u);
 }
 
 } // namespace

@@ -36,7 +36,9 @@ struct BenchOptions {
     std::string collision = "trt";
     std::string wall = "bouzidi";
     std::string kernel = "specialised"; ///< specialised | generic | both
-    std::string cells = "box"; ///< threads launched: box | tiles16 | tiles8 | fluid | both | all
+    /// Cells stored and threads launched: box | tiles16 | tiles8 | fluid | sparse | both | all;
+    /// empty: box, or with a scene its numerics.storage.
+    std::string cells;
     std::string wall_stage = "fused"; ///< wall rules: fused | separate (a pass) | both
     int steps = 100;                  ///< steps per timed repeat
     int repeats = 7;

@@ -61,6 +61,7 @@ struct NumericsScene {
     lbm::CollisionKind collision = lbm::CollisionKind::trt;
     double trt_magic = 3.0 / 16.0;
     Precision precision = Precision::fp64;
+    lbm::PopulationStorage storage = lbm::PopulationStorage::box;
     ibm::DeltaKind delta = ibm::DeltaKind::peskin4;                   ///< with a capsule only
     MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4; ///< with a capsule only
 };
@@ -95,6 +96,7 @@ Scene read_scene(const std::string& path);
 std::string to_string(lbm::CollisionKind kind);
 std::string to_string(lbm::WallRuleKind kind);
 std::string to_string(Precision precision);
+std::string to_string(lbm::PopulationStorage storage);
 std::string to_string(membrane::LawKind law);
 std::string to_string(ibm::DeltaKind delta);
 std::string to_string(MembraneIntegrator integrator);

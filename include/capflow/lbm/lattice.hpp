@@ -39,10 +39,16 @@ enum class WallStage { fused, separate };
 template <class Real>
 class Lattice {
 public:
-    Lattice(const LatticeShape& shape, const SliceBoundary& boundary, bool with_force_field);
+    Lattice(const LatticeShape& shape, const SliceBoundary& boundary, bool with_force_field,
+            PopulationStorage storage = PopulationStorage::box);
 
     const LatticeShape& shape() const { return m_shape; }
+    /// Cells of the box: the size of the force field and of every moment field.
     Index n_cells() const { return m_shape.n_cells(); }
+    PopulationStorage storage() const { return m_storage; }
+    /// Cells that hold populations, per slice and in all (the populations' stride).
+    Index stored_per_slice() const { return m_stored_per_slice; }
+    Index n_stored() const { return m_stored_per_slice * m_shape.nz; }
     LatticeView<Real> view(WallRuleKind rule) const;
 
     /// Post-collision populations of the last completed step.
@@ -80,21 +86,27 @@ public:
     /// packed x | y << 16: the fluid nodes and the solid ones that fill sectors.
     const std::uint32_t* launched_slice_nodes() const { return m_launched_nodes.data(); }
     Index n_launched_slice_nodes() const { return static_cast<Index>(m_launched_nodes.size()); }
+    /// The sparse storage's cells of a slice in their order, packed x | y << 16.
+    const std::uint32_t* stored_slice_nodes() const { return m_stored_nodes.data(); }
     /// Force density field, three SoA components (x, y, z) of n_cells each.
     Real* force_field() { return m_force.data(); }
     const Real* force_field() const { return m_force.data(); }
 
-    /// Populations of every cell to host memory (checks and I/O only).
-    std::vector<Real> populations_to_host() const { return m_f[m_current].to_host(); }
-    /// Sets the current populations of every cell (a restart).
-    void load_populations(const std::vector<Real>& host)
-    {
-        m_f[m_current].copy_from_host(host);
-        m_density_shift = 0.0;
-    }
+    /// Populations of every cell of the box to host memory, q * n_cells() + cell, whatever
+    /// the storage (checks and I/O only); cells the sparse storage does not hold read 0.
+    std::vector<Real> populations_to_host() const;
+    /// Sets the current populations from the box layout of populations_to_host() (a
+    /// restart).
+    void load_populations(const std::vector<Real>& host);
 
 private:
     LatticeShape m_shape;
+    PopulationStorage m_storage;
+    /// Per slice node its cell among a slice's stored ones, -1 where none (host).
+    std::vector<std::int32_t> m_node_slot;
+    Index m_stored_per_slice = 0;
+    DeviceBuffer<std::int32_t> m_row_start;
+    DeviceBuffer<std::uint32_t> m_stored_nodes;
     DeviceBuffer<Real> m_f[2];
     int m_current = 0;
     DeviceBuffer<std::uint8_t> m_kind;

@@ -28,6 +28,8 @@ using capflow::Index;
 template <class Real>
 class HaloExchange {
 public:
+    /// n_slice: the cells a slice of the populations holds (the box's cross-section, or the
+    /// sparse storage's runs), slices contiguous in each population's array.
     HaloExchange(Communicator& comm, const SlabDecomposition& slabs, Index n_slice);
 
     void start(const Real* f);

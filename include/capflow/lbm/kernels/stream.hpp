@@ -1,8 +1,10 @@
 #pragma once
 /// Pull streaming with wall rules, lattice units, shifted populations.
 ///
-/// Layout: structure of arrays, population q of cell c at f[q * n_cells + c], cells
-/// numbered x fastest, then y, then z. The buffer holds post-collision values f*(t-1);
+/// Layout: structure of arrays, population q of cell c at f[q * n_stored + c], cells
+/// numbered x fastest, then y, then z: every cell of the box, or (sparse storage) per row
+/// only the run from its first to its last fluid node (LatticeView::row_start). The
+/// buffer holds post-collision values f*(t-1);
 /// the pull gathers f_q(x, t) = f*_q(x - c_q, t - 1), or for a cut link (x - c_q
 /// outside the channel) the value the wall rule returns:
 ///   half-way bounce-back (Ladd 1994, moving wall):  f_q = f*_qbar(x) + 6 w_q c_q.u_w
@@ -37,6 +39,15 @@ struct LatticeShape {
 
 enum class WallRuleKind : int { bounce_back = 0, bouzidi = 1 };
 
+/// Which cells hold populations: every cell of the box (the solid 21 % of the paper's tube
+/// included), or per row of the cross-section only the run from its first to its last
+/// fluid node (sparse), the rows one after the other and the slices one after the other.
+/// In the sparse storage a thread runs per stored cell (CellLaunch does not apply), no
+/// sector is shared with a solid cell outside the runs, and a population moves exactly
+/// its own bytes; the in-plane neighbours come from a table of the rows' starts
+/// (LatticeView::row_start). Both give the same populations bitwise.
+enum class PopulationStorage { box, sparse };
+
 /// Populations per 32-byte sector, the unit in which a GPU's L2 cache writes to its memory:
 /// a sector that a kernel writes only in part is read from memory before it is written
 /// back (its ECC covers the whole sector), so a partial write costs a sector's read.
@@ -47,12 +58,12 @@ inline constexpr std::uint32_t sector_populations = 32 / sizeof(Real);
 template <class Real>
 struct LatticeView {
     LatticeShape shape;
-    Index n_cells = 0;
-    const std::uint8_t* kind = nullptr;        ///< per slice node: 0 solid, 1 bulk, 2 boundary
-    const std::uint32_t* link_mask = nullptr;  ///< per slice node
-    const std::int32_t* link_offset = nullptr; ///< per slice node
-    const Real* link_fraction = nullptr;       ///< per link
-    const Real* link_wall_term = nullptr;      ///< per link: 6 w_q c_q.u_w
+    Index n_stored = 0;                 ///< cells that hold populations: the populations' stride
+    const std::uint8_t* kind = nullptr; ///< per slice node: 0 solid, 1 bulk, 2 boundary
+    const std::uint32_t* link_mask = nullptr;           ///< per slice node
+    const std::int32_t* link_offset = nullptr;          ///< per slice node
+    const Real* link_fraction = nullptr;                ///< per link
+    const Real* link_wall_term = nullptr;               ///< per link: 6 w_q c_q.u_w
     WallRuleKind wall_rule = WallRuleKind::bounce_back; ///< read only by RuntimeWallRule
     /// Added to every population a pull reads: w_q delta of a density shift that the
     /// stored populations do not hold yet (rest, axis, diagonal weights; Lattice).
@@ -71,7 +82,24 @@ struct LatticeView {
     /// being n_cells and n_slice modulo sector_populations (the arrays start on a sector).
     const std::uint8_t* sector_fill = nullptr;
     std::uint32_t cells_phase = 0, slice_phase = 0;
+    /// The sparse storage (null: the box): per row y, at y + 1 (rows -1 and ny padded),
+    /// the stored cell that x = 0 of the row would be, so that node (x, y) of a run is cell
+    /// row_start[y + 1] + x of its slice; stored_per_slice cells a slice.
+    const std::int32_t* row_start = nullptr;
+    Index stored_per_slice = 0;
     CAPFLOW_HD Real shift(int q) const { return population_shift[q == 0 ? 0 : q <= 6 ? 1 : 2]; }
+    /// Cells a slice holds: its stride in z.
+    CAPFLOW_HD Index slice_stride() const
+    {
+        return row_start != nullptr ? stored_per_slice : shape.n_slice();
+    }
+    /// The stored cell of slice z's node (x, y), which must be held (a fluid node).
+    CAPFLOW_HD Index stored_cell(Index x, Index y, Index z) const
+    {
+        if (row_start == nullptr)
+            return x + shape.nx * y + shape.n_slice() * z;
+        return static_cast<Index>(row_start[y + 1]) + x + stored_per_slice * z;
+    }
 };
 
 /// A wall rule returns the population a cut link q brings in from `reflected` =
@@ -144,23 +172,38 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
     return {x, y, z, x + static_cast<Index>(nx) * y};
 }
 
-/// The cells x + d of one cell x, for d of unit components, wrapped at the periodic ends.
+/// The cells x + d of one stored cell x, for d of unit components, wrapped at the periodic
+/// ends.
 ///
 /// Cell indices in 32 bits (a rank's lattice holds fewer than 2^32 cells: Lattice checks),
 /// added modulo 2^32: an index is in range once its wrap is added, and a 32-bit index into
-/// a population's array is one multiply-add on the GPU.
+/// a population's array is one multiply-add on the GPU. A step in y moves by nx in the
+/// box and by the difference of two rows' starts in the sparse storage (two loads from a
+/// table of ny + 2 entries, which stays in cache); an x + d that is held lies in its row's
+/// run, so its cell is that row's start plus its x. In x a sparse row of a periodic
+/// channel is whole (Lattice), so the box's wrap applies.
 struct Neighbourhood {
     using Cell32 = std::uint32_t;
-    Cell32 here, nx, n_slice, x_low, x_high, z_low, z_high;
+    Cell32 here, nx, row_below, row_above, n_slice, x_low, x_high, z_low, z_high;
 
-    CAPFLOW_HD Neighbourhood(const LatticeShape& s, Index cell, const CellPlace& p)
-        : here(static_cast<Cell32>(cell)), nx(static_cast<Cell32>(s.nx)),
-          n_slice(static_cast<Cell32>(s.n_slice()))
+    template <class Real>
+    CAPFLOW_HD Neighbourhood(const LatticeView<Real>& v, Index cell, const CellPlace& p)
+        : here(static_cast<Cell32>(cell)), nx(static_cast<Cell32>(v.shape.nx)),
+          n_slice(static_cast<Cell32>(v.slice_stride()))
     {
+        const LatticeShape& s = v.shape;
+        if (v.row_start != nullptr) {
+            const std::int32_t* row = v.row_start + p.y + 1;
+            row_below = static_cast<Cell32>(row[-1] - row[0]);
+            row_above = static_cast<Cell32>(row[1] - row[0]);
+        } else {
+            row_below = Cell32(0) - nx;
+            row_above = nx;
+        }
         // Added to x + d where it leaves the box through a periodic end: x for plates
         // only, z always, at the ring's ends and at the box's (the ghost slices of a rank
         // are never updated, but the moments of a whole box are taken).
-        const auto n_box = static_cast<Cell32>(s.n_cells());
+        const auto n_box = static_cast<Cell32>(v.n_stored);
         x_low = s.periodic_x && p.x == 0 ? nx : 0;
         x_high = s.periodic_x && p.x == s.nx - 1 ? Cell32(0) - nx : 0;
         const auto ring_first = static_cast<Cell32>(s.ring_first);
@@ -179,7 +222,8 @@ struct Neighbourhood {
                             (dz < 0   ? z_low
                              : dz > 0 ? z_high
                                       : 0);
-        return here + Cell32(dx) + nx * Cell32(dy) + n_slice * Cell32(dz) + wrap;
+        const Cell32 row = dy < 0 ? row_below : dy > 0 ? row_above : 0;
+        return here + Cell32(dx) + row + n_slice * Cell32(dz) + wrap;
     }
 };
 
@@ -207,8 +251,8 @@ template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, Real (&g)[n_velocities])
 {
-    const Index n = v.n_cells;
-    const Neighbourhood at(v.shape, cell, p);
+    const Index n = v.n_stored;
+    const Neighbourhood at(v, cell, p);
     const std::uint32_t mask =
         v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
     // The pending density shift is added to each value as it is read, before any wall
@@ -238,7 +282,7 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     }
 }
 
-/// The same, locating the cell itself.
+/// The same, locating the cell itself (the box storage, where a cell's index is its place).
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             Real (&g)[n_velocities])
@@ -246,7 +290,7 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     pull<WallRule>(f, v, cell, locate(v.shape, cell), g);
 }
 
-/// What cut link `link` (of its slice) of box slice z brings in: the wall rule from the
+/// What cut link `link` (of its slice) of slice z brings in: the wall rule from the
 /// values the pull would have in hand, read from the same addresses with the same shift,
 /// so the result is the pull's bitwise. One thread a link, before the fused step: the
 /// wall pass (WallStage::separate).
@@ -254,7 +298,7 @@ template <class WallRule, class Real>
 CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>& v, Index z,
                                           Index link)
 {
-    const Index n = v.n_cells, node = v.link_node[link];
+    const Index n = v.n_stored, node = v.link_node[link];
     const std::uint32_t velocity = v.link_velocity[link];
     const int q = static_cast<int>(velocity & 31u), qb = opposite(q);
     const int dx = static_cast<int>((velocity >> 5) & 3u) - 1;
@@ -262,9 +306,9 @@ CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>
     const int dz = static_cast<int>((velocity >> 9) & 3u) - 1;
     const auto nx = static_cast<std::uint32_t>(v.shape.nx),
                node32 = static_cast<std::uint32_t>(node);
-    const std::uint32_t y = node32 / nx;
-    const Index cell = z * v.shape.n_slice() + node;
-    const Neighbourhood at(v.shape, cell, CellPlace{node32 - y * nx, y, z, node});
+    const std::uint32_t y = node32 / nx, x = node32 - y * nx;
+    const Index cell = v.stored_cell(x, y, z);
+    const Neighbourhood at(v, cell, CellPlace{x, y, z, node});
     const Real reflected = f[qb * n + cell] + v.shift(qb);
     return wall_rule_incoming<WallRule>(
         v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
@@ -280,8 +324,8 @@ template <class Real>
 CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
                                             const CellPlace& p, Real (&g)[n_velocities])
 {
-    const Index n = v.n_cells;
-    const Neighbourhood at(v.shape, cell, p);
+    const Index n = v.n_stored;
+    const Neighbourhood at(v, cell, p);
     const bool boundary = v.kind[p.slice_node] == 2;
     const std::uint32_t mask = boundary ? v.link_mask[p.slice_node] : std::uint32_t{0};
     // The node's first link in the box: slice after slice, nodes in order within one.

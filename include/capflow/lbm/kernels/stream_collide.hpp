@@ -31,11 +31,11 @@ struct StreamCollideCell {
     Real fx, fy, fz;
     const Real* force; ///< SoA force field (x, y, z), or null when field == none
 
-    /// A cell of the box.
+    /// A cell of the box (the box storage).
     CAPFLOW_HD void operator()(Index cell) const { at(cell, locate(lattice.shape, cell)); }
 
-    /// A cell at a known place: solid cells only fill the sectors they share with fluid
-    /// cells.
+    /// Stored cell `cell` at a known place: solid cells only fill the sectors they share
+    /// with fluid cells.
     CAPFLOW_HD void at(Index cell, const CellPlace& place) const
     {
         if (lattice.kind[place.slice_node] == 0) {
@@ -56,7 +56,7 @@ struct StreamCollideCell {
         if (fill == 0)
             return;
         constexpr std::uint32_t phase_mask = sector_populations<Real> - 1;
-        const Index n = lattice.n_cells;
+        const Index n = lattice.n_stored;
         const auto here = static_cast<std::uint32_t>(cell);
         const std::uint32_t slice_phase = static_cast<std::uint32_t>(place.z) * lattice.slice_phase;
         CAPFLOW_UNROLL
@@ -78,13 +78,15 @@ struct StreamCollideCell {
             pull<WallRule>(f_in, lattice, cell, place, g);
         Real gx = fx, gy = fy, gz = fz;
         if constexpr (field == ForceField::per_cell) {
-            const Index n = lattice.n_cells;
-            gx += force[cell];
-            gy += force[n + cell];
-            gz += force[2 * n + cell];
+            // The force field covers the box, whatever the populations' storage.
+            const Index n = lattice.shape.n_cells();
+            const Index box = place.slice_node + lattice.shape.n_slice() * place.z;
+            gx += force[box];
+            gy += force[n + box];
+            gz += force[2 * n + box];
         }
         Collision::apply(g, rates, gx, gy, gz);
-        const Index n = lattice.n_cells;
+        const Index n = lattice.n_stored;
         const auto here = static_cast<std::uint32_t>(cell); // as in pull()
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
