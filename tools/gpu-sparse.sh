@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The sparse population storage against the box on the device, with the carried solver
-# (.carry/gpu-bin, tools/carry.sh --gpu-binary), in about two minutes: the card's copy
+# (.carry/gpu-bin, tools/carry.sh --gpu-binary), in about three minutes: the card's copy
 # rate (tools/pull_ceiling), the bitwise tests of the storages and launches on the GPU,
 # the fused TRT-Bouzidi kernel (both storages, both wall stages, fp32 and fp64) on the
 # paper's lattice (80 x 80 x 320) and on the large one (320 x 320 x 640, 52 M cells in
@@ -27,10 +27,15 @@ timeout 90 .carry/tools/pull_ceiling > "$out/pull-ceiling.txt" 2>&1
 grep -E "copy|tube" "$out/pull-ceiling.txt" | head -12 | tee -a "$log"
 peak=$(sed -n 's/.*device-to-device copy \([0-9.e+]*\) B\/s.*/\1/p' "$out/pull-ceiling.txt")
 peak=${peak:-3.0e12}
-say "bitwise tests on the GPU (storages, launches, wall stages)"
-timeout 120 .carry/gpu-bin/tests/test_parallel --gtest_brief=1 --gtest_color=no \
-  --gtest_filter='*Sparse*:*Tiles*:*WallPass*' 2>&1 | grep -E "PASSED|FAILED|differing|Failure" \
-  | head -12 | tee -a "$log"
+# The distributed tests need MPI: the carried MPI build (.carry/mpi-bin, tools/carry.sh
+# --mpi-binary), on 1 and 2 ranks of the one GPU.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+for ranks in 1 2; do
+  say "bitwise tests on the GPU, $ranks rank(s) (storages, launches, wall stages; mpi-bin $(cut -c1-7 .carry/mpi-bin/commit))"
+  timeout 120 mpirun -n $ranks -x LD_LIBRARY_PATH .carry/mpi-bin/test_parallel --gtest_brief=1 \
+    --gtest_color=no --gtest_filter='*Sparse*:*Tiles*:*WallPass*' 2>&1 \
+    | grep -E "PASSED|FAILED|differing|Failure" | sort | uniq -c | head -12 | tee -a "$log"
+done
 timing=(--steps 200 --repeats 5 --warmup 50)
 say "fused kernel, paper's lattice"
 timeout 120 "$capflow" bench --diameter 80 --length 320 --collision trt --wall bouzidi \
