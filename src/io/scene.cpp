@@ -204,7 +204,7 @@ FlowScene read_flow(SectionReader& r, const ChannelScene& channel)
     return f;
 }
 
-NumericsScene read_numerics(SectionReader& r, bool with_capsule)
+NumericsScene read_numerics(SectionReader& r, const ChannelScene& channel, bool with_capsule)
 {
     NumericsScene n;
     const std::string collision = r.choice("collision", "trt", {"bgk", "trt", "mrt"});
@@ -214,7 +214,11 @@ NumericsScene read_numerics(SectionReader& r, bool with_capsule)
     n.trt_magic = r.number("trt_magic", n.trt_magic, 0.0, 1.0, true);
     n.precision = r.choice("precision", "fp64", {"fp32", "fp64"}) == "fp32" ? Precision::fp32
                                                                             : Precision::fp64;
-    n.storage = r.choice("storage", "box", {"box", "sparse"}) == "sparse"
+    // Sparse where it was measured faster (docs/performance.md, twentieth session): the
+    // tube, whose box is 21 % solid on the paper's lattice. Plates have no solid cells
+    // and the duct's were not timed.
+    const char* storage = channel.shape == geometry::Shape::tube ? "sparse" : "box";
+    n.storage = r.choice("storage", storage, {"box", "sparse"}) == "sparse"
                     ? lbm::PopulationStorage::sparse
                     : lbm::PopulationStorage::box;
     // The coupling keys are unused, hence refused, without a capsule.
@@ -308,7 +312,7 @@ Scene parse_scene(const std::string& text, const std::string& name)
         capsule.finish();
     }
     SectionReader numerics(section(root, "numerics"), "numerics");
-    scene.numerics = read_numerics(numerics, scene.capsule.has_value());
+    scene.numerics = read_numerics(numerics, scene.channel, scene.capsule.has_value());
     numerics.finish();
     SectionReader run(section(root, "run"), "run");
     scene.run = read_run(run);

@@ -28,6 +28,13 @@ std::string str(double value)
 constexpr double area_modulus_caution = 10.1;
 constexpr double area_modulus_caution_at_high_tau = 5.0;
 constexpr double high_tau = 5.0;
+/// The same for the narrower kernels (docs/validation.md, twentieth session): the Fig. 5
+/// case with the Roma 3-point kernel blew up within 32 steps at Ks = 8.04 (16 cells per
+/// a0, Vmax = 0.05, tau = 1.7, H200, fp32), where the 4-point kernel runs to t* = 500;
+/// with the 3-point kernel it ran to t* = 60 at Ks = 4.02 (8 cells per a0), 2.01 and 0.50
+/// (16 cells at Vmax 0.025 and 0.0125; Ks falls as Vmax^2 at fixed Re and resolution).
+/// The 2-point kernel, narrower still, ran only at Ks = 2.0 and takes the same bound.
+constexpr double area_modulus_caution_narrow_kernel = 4.1;
 /// Peak lattice velocity beyond which a capsule's migration carries an error of about
 /// 10 % from the Mach number alone. In the time-step study at Re = 10 (docs/accuracy-cost.md,
 /// the Fig. 5 case at 4, 8 and 16 cells per a0, tools/time_step_fit.py), the Mach term of
@@ -82,6 +89,15 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
                              "; the paper's Fig. 2 at Ca = 0.05 blew up so with every "
                              "collision operator; lower flow.tau (at fixed Re, Ks falls as "
                              "nu^2: tau = 5 gives Ks = 2.3 there)");
+    else if (u.area_modulus > area_modulus_caution_narrow_kernel &&
+             scene.numerics.delta != ibm::DeltaKind::peskin4)
+        u.cautions.push_back("numerics.delta: the " + to_string(scene.numerics.delta) +
+                             " kernel with the area modulus Ks = " + str(u.area_modulus) +
+                             " (lattice units), above the " +
+                             str(area_modulus_caution_narrow_kernel) +
+                             " it has integrated stably: the paper's Fig. 5 at Ks = 8.04 blew "
+                             "up within 32 steps with roma3, where peskin4 runs; use peskin4 "
+                             "or lower flow.max_velocity (Ks falls as Vmax^2 at fixed Re)");
 }
 
 } // namespace

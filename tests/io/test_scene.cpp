@@ -30,6 +30,7 @@ TEST(Scene, DefaultsAreThePapersTube)
     EXPECT_EQ(s.channel.cells_per_a0, 16);
     EXPECT_EQ(s.numerics.collision, lbm::CollisionKind::trt);
     EXPECT_DOUBLE_EQ(*s.flow.max_velocity, 0.05);
+    EXPECT_EQ(s.numerics.storage, lbm::PopulationStorage::sparse);
 }
 
 TEST(Scene, ReadsEveryKey)
@@ -65,7 +66,10 @@ progress_every = 3.0
     EXPECT_EQ(s.flow.initial, InitialFlow::rest);
     EXPECT_EQ(s.numerics.collision, lbm::CollisionKind::mrt);
     EXPECT_EQ(s.numerics.precision, Precision::fp32);
+    EXPECT_EQ(s.numerics.storage, lbm::PopulationStorage::box); // plates' default
     EXPECT_DOUBLE_EQ(s.run.progress_every, 3.0);
+    const Scene box = parse_scene("[numerics]\nstorage = \"box\"\n", "box.toml");
+    EXPECT_EQ(box.numerics.storage, lbm::PopulationStorage::box);
 }
 
 TEST(Scene, RefusesUnknownKeysAndSections)
@@ -116,6 +120,9 @@ TEST(Scene, RefusesWrongTypesAndRanges)
     EXPECT_NE(error_of("[channel]\nshape = \"plates\"\n").find("width_over_a0"), std::string::npos);
     EXPECT_NE(error_of("[flow]\ndrive = \"shear\"\n").find("plates"), std::string::npos);
     EXPECT_NE(error_of("[channel]\nlength_over_a0 = -1.0\n").find("(0, "), std::string::npos);
+    const std::string storage = error_of("[numerics]\nstorage = \"dense\"\n");
+    EXPECT_NE(storage.find("numerics.storage"), std::string::npos);
+    EXPECT_NE(storage.find("box | sparse"), std::string::npos);
 }
 
 TEST(Scene, ReportsTomlSyntaxErrors)

@@ -157,6 +157,18 @@ TEST(Units, CautionsNameTheMembraneChoicesThatRiskAccuracyOrStability)
     ASSERT_EQ(fast.cautions.size(), 1u);
     EXPECT_EQ(fast.cautions[0].rfind("flow.max_velocity:", 0), 0u);
     EXPECT_TRUE(fig5_at("0.025").cautions.empty());
+    // The 3-point kernel at Fig. 5's Ks = 8.04 (blew up within 32 steps on the GPU) and
+    // at Vmax = 0.025 (Ks = 8.04 / 4 = 2.01, ran to t* = 60).
+    const LatticeUnits narrow =
+        derive_units(parse_scene(fig5 + "[numerics]\ndelta = \"roma3\"\n", "r.toml"));
+    ASSERT_EQ(narrow.cautions.size(), 1u);
+    EXPECT_EQ(narrow.cautions[0].rfind("numerics.delta:", 0), 0u);
+    const LatticeUnits narrow_slow = derive_units(
+        parse_scene("[flow]\nRe = 10.0\nmax_velocity = 0.025\n[capsule]\nCa = 0.05\n[numerics]\n"
+                    "delta = \"roma3\"\n",
+                    "r2.toml"));
+    EXPECT_NEAR(narrow_slow.area_modulus, 8.04 / 4.0, 1e-12);
+    EXPECT_TRUE(narrow_slow.cautions.empty());
     // The neo-Hookean area modulus is 3 Gs (small-strain limit of its tensions).
     const LatticeUnits soft = derive_units(parse_scene(fig5 + "law = \"neo-hookean\"\n", "n.toml"));
     EXPECT_NEAR(soft.area_modulus, 3.0 * 0.04, 1e-12);

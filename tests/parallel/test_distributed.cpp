@@ -264,7 +264,8 @@ TEST(Distributed, TilesAndOneThreadPerFluidCellGiveTheBoxLaunchBitwise)
     // own x, y, z (Bouzidi links at the wall, the periodic end, the ghosts), and, with a
     // capsule, read the force field in the forced slices only. 120 steps move the
     // capsule's reach by a slice at least, so the forced range changes.
-    const io::Scene scene = io::parse_scene(coarse_capsule_tube, "launch.toml");
+    io::Scene scene = io::parse_scene(coarse_capsule_tube, "launch.toml");
+    scene.numerics.storage = lbm::PopulationStorage::box; // the launches are the box's
     Simulation<double> box(scene);
     for (int s = 0; s < 120; ++s)
         box.advance();
@@ -300,7 +301,9 @@ collision = "mrt"
 t_star_end = 1.0
 )";
     for (const std::string& text : {std::string(coarse_capsule_tube), bounce_back_mrt}) {
-        const io::Scene scene = io::parse_scene(text, "wall_stage.toml");
+        // In the box (SparseStorageGivesTheBoxBitwise runs both stages in the sparse one).
+        io::Scene scene = io::parse_scene(text, "wall_stage.toml");
+        scene.numerics.storage = lbm::PopulationStorage::box;
         Simulation<double> fused(scene), separate(scene);
         separate.fluid().set_wall_stage(lbm::WallStage::separate);
         for (int s = 0; s < 130; ++s) {
@@ -371,6 +374,7 @@ t_star_end = 1.0
     for (const std::string& text : {std::string(coarse_capsule_tube), sheared_plates})
         for (const lbm::WallStage stage : {lbm::WallStage::fused, lbm::WallStage::separate}) {
             io::Scene scene = io::parse_scene(text, "storage.toml");
+            scene.numerics.storage = lbm::PopulationStorage::box;
             Simulation<double> box(scene);
             scene.numerics.storage = lbm::PopulationStorage::sparse;
             Simulation<double> sparse(scene);
@@ -392,6 +396,7 @@ TEST(Distributed, SparseStorageRestartsFromTheBoxsSlab)
     // its own) continues as the box run does.
     io::Scene scene = io::parse_scene(coarse_capsule_tube, "restart.toml");
     scene.capsule.reset();
+    scene.numerics.storage = lbm::PopulationStorage::box;
     FluidSimulation<double> box(scene);
     for (int s = 0; s < 70; ++s)
         box.advance();

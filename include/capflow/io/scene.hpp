@@ -61,7 +61,7 @@ struct NumericsScene {
     lbm::CollisionKind collision = lbm::CollisionKind::trt;
     double trt_magic = 3.0 / 16.0;
     Precision precision = Precision::fp64;
-    lbm::PopulationStorage storage = lbm::PopulationStorage::box;
+    lbm::PopulationStorage storage = lbm::PopulationStorage::box;     ///< read: sparse for a tube
     ibm::DeltaKind delta = ibm::DeltaKind::peskin4;                   ///< with a capsule only
     MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4; ///< with a capsule only
 };
