@@ -3,20 +3,16 @@
 # parameters, on the device with the carried solver (.carry/gpu-bin), each run to t* = 60
 # with <r_c>/R over t* 35-60 (the window every run of docs/validation.md's resolution
 # series has). The parts (arguments, in order):
-#   kernel    the Roma 3-point delta at 4, 8 and 16 cells per a0 (Vmax 0.05; the 4-point
-#             kernel's runs are the resolution series) and the steady flow (A = 0) at 16:
-#             2 min
+#   kernel    the Roma 3-point delta at 4 and 8 cells per a0 (Vmax 0.05; the 4-point
+#             kernel's runs are the resolution series; at 16 cells and Vmax 0.05 it blows
+#             up, docs/validation.md) and the steady flow (A = 0) at 16: 2 min
 #   tau       resolution at fixed tau (diffusive scaling: tau = 0.8 is 4, 8, 16 cells per
 #             a0 at Vmax 0.05, 0.025, 0.0125; tau = 1.1 is 8 and 16 at 0.05 and 0.025)
 #             and tau at 16 cells (Vmax 0.0125 to 0.066, tau 0.8 to 2.08): 6-7 min
 #   variants  16 cells, Vmax 0.05: MRT, BGK, Re = 15: 3 min
-#   mach      the paper's setting (16 cells per a0, 4-point kernel) at Vmax 0.025 and
-#             0.0125 (tau 1.1 and 0.8, peak Mach 0.13 and 0.065), then the 3-point kernel at
-#             Vmax 0.05: 5-6 min
-#   confirm   what the CPU's kernel series (docs/validation.md) asks of the GPU first: the
-#             3-point kernel at 16 cells per a0, then the 4-point one at 24 and 32 (the
-#             last may reach its limit before t* = 60 on an H100; the trajectory so far
-#             comes back): 10 min
+#   mach      the paper's setting (16 cells per a0) at Vmax 0.025 and 0.0125 (tau 1.1 and
+#             0.8, peak Mach 0.13 and 0.065) with the 4-point kernel, then the 3-point one
+#             (run in the twentieth session): 9 min
 #   fine      the resolution series of docs/validation.md (4, 8, 16 cells per a0 at Vmax
 #             0.05) continued to 24 and 32 (7 and 16 M cells, level-5 mesh): 7-9 min
 # Results: $OUT/equilibrium.tgz (every run's trajectory, summary and scene, and the
@@ -49,7 +45,7 @@ nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
 for part in "$@"; do
     case $part in
     kernel)
-        study roma3 --cells 4 8 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
+        study roma3 --cells 4 8 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
         study steady --cells 16 --vmax 0.05 --amplitude 0
         ;;
     tau)
@@ -64,14 +60,10 @@ for part in "$@"; do
         ;;
     mach)
         study tau --cells 16 --vmax 0.025 0.0125
-        study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
-        ;;
-    confirm)
-        study roma3 --cells 16 --vmax 0.05 --set 'numerics.delta="roma3"' --tag roma3
-        study fine --cells 24 32 --vmax 0.05
+        study roma3 --cells 16 --vmax 0.025 0.0125 --set 'numerics.delta="roma3"' --tag roma3
         ;;
     fine) study fine --cells 24 32 --vmax 0.05 ;;
-    *) echo "unknown part '$part' (mach, confirm, kernel, tau, variants, fine)" >&2 ;;
+    *) echo "unknown part '$part' (mach, kernel, tau, variants, fine)" >&2 ;;
     esac
 done
 kill $packer

@@ -43,7 +43,9 @@ constexpr double area_modulus_caution_narrow_kernel = 4.1;
 /// within t* <= 5) it is 7.6 %. It does not shrink with resolution. The equilibrium of the
 /// pulsatile case is more sensitive (docs/validation.md, Fig. 5 at 4 cells per a0 with the
 /// 3-point kernel): <r_c>/R = 0.099, 0.141, 0.153 at Vmax = 0.05, 0.025, 0.0125, a Vmax^2
-/// error of 37 % and 10 % of its limit 0.157 at the first two, i.e. 10 % at a peak of 0.075.
+/// error of 37 % and 10 % of its limit 0.157 at the first two, i.e. 10 % at a peak of 0.075;
+/// at the paper's 16 cells per a0 (4-point kernel, GPU) 0.100, 0.134, 0.142: 31 % and 7 %
+/// of the limit 0.145.
 constexpr double capsule_peak_velocity_caution = 0.08;
 
 void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
@@ -73,7 +75,7 @@ void add_capsule_cautions(const Scene& scene, LatticeUnits& u, double support)
             "); at Re = 10 the Mach number's error in the capsule's r_c/R grew as Vmax^2: "
             "3.7 % in steady flow at Vmax 0.05, 7.6 % under A = 2 within t* <= 5, at every "
             "resolution (docs/accuracy-cost.md), and under A = 2 the equilibrium <r_c>/R "
-            "was 37 % low at Vmax 0.05, 10 % at 0.025 (4 cells per a0, docs/validation.md); "
+            "was 31 % low at Vmax 0.05, 7 % at 0.025 (16 cells per a0, docs/validation.md); "
             "lower " +
             key + " for a sweep (the steps grow as 1/Vmax)");
     }
