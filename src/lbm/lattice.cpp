@@ -221,22 +221,30 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
 }
 
 template <class Real>
+template <class F>
+void Lattice<Real>::for_each_held_population(F f) const
+{
+    const auto n = static_cast<std::size_t>(n_cells()),
+               n_held = static_cast<std::size_t>(n_stored());
+    const auto n_slice = static_cast<std::size_t>(m_shape.n_slice());
+    const auto per_slice = static_cast<std::size_t>(m_stored_per_slice);
+    for (std::size_t q = 0; q < n_velocities; ++q)
+        for (std::size_t z = 0; z < static_cast<std::size_t>(m_shape.nz); ++z)
+            for (std::size_t node = 0; node < n_slice; ++node)
+                if (const std::int32_t slot = m_node_slot[node]; slot >= 0)
+                    f(q * n + z * n_slice + node,
+                      q * n_held + z * per_slice + static_cast<std::size_t>(slot));
+}
+
+template <class Real>
 std::vector<Real> Lattice<Real>::populations_to_host() const
 {
     std::vector<Real> stored = m_f[m_current].to_host();
     if (m_storage == PopulationStorage::box)
         return stored;
-    const auto n = static_cast<std::size_t>(n_cells()),
-               n_held = static_cast<std::size_t>(n_stored());
-    const auto n_slice = static_cast<std::size_t>(m_shape.n_slice());
-    const auto per_slice = static_cast<std::size_t>(m_stored_per_slice);
-    std::vector<Real> box(n_velocities * n, Real(0));
-    for (std::size_t q = 0; q < n_velocities; ++q)
-        for (std::size_t z = 0; z < static_cast<std::size_t>(m_shape.nz); ++z)
-            for (std::size_t node = 0; node < n_slice; ++node)
-                if (const std::int32_t slot = m_node_slot[node]; slot >= 0)
-                    box[q * n + z * n_slice + node] =
-                        stored[q * n_held + z * per_slice + static_cast<std::size_t>(slot)];
+    std::vector<Real> box(n_velocities * static_cast<std::size_t>(n_cells()), Real(0));
+    for_each_held_population(
+        [&](std::size_t in_box, std::size_t in_store) { box[in_box] = stored[in_store]; });
     return box;
 }
 
@@ -248,19 +256,11 @@ void Lattice<Real>::load_populations(const std::vector<Real>& host)
         m_f[m_current].copy_from_host(host);
         return;
     }
-    const auto n = static_cast<std::size_t>(n_cells()),
-               n_held = static_cast<std::size_t>(n_stored());
-    if (host.size() != n_velocities * n)
+    if (host.size() != n_velocities * static_cast<std::size_t>(n_cells()))
         throw Error("Lattice: the populations to load do not match the box");
-    const auto n_slice = static_cast<std::size_t>(m_shape.n_slice());
-    const auto per_slice = static_cast<std::size_t>(m_stored_per_slice);
-    std::vector<Real> stored(n_velocities * n_held, Real(0));
-    for (std::size_t q = 0; q < n_velocities; ++q)
-        for (std::size_t z = 0; z < static_cast<std::size_t>(m_shape.nz); ++z)
-            for (std::size_t node = 0; node < n_slice; ++node)
-                if (const std::int32_t slot = m_node_slot[node]; slot >= 0)
-                    stored[q * n_held + z * per_slice + static_cast<std::size_t>(slot)] =
-                        host[q * n + z * n_slice + node];
+    std::vector<Real> stored(n_velocities * static_cast<std::size_t>(n_stored()), Real(0));
+    for_each_held_population(
+        [&](std::size_t in_box, std::size_t in_store) { stored[in_store] = host[in_box]; });
     m_f[m_current].copy_from_host(stored);
 }
 

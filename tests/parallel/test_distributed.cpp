@@ -236,6 +236,19 @@ mesh_level = 2
 t_star_end = 1.0
 )";
 
+/// Whether two runs' capsules (if any) have the same membrane nodes, bit for bit.
+void expect_same_membrane(const Simulation<double>& a, const Simulation<double>& b,
+                          const std::string& between)
+{
+    if (!a.capsule())
+        return;
+    const std::vector<Vec3> x = a.capsule()->positions(), y = b.capsule()->positions();
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
+    EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
+}
+
 /// Whether two runs hold the same populations and membrane nodes, bit for bit.
 void expect_same_state(const Simulation<double>& a, const Simulation<double>& b,
                        const std::string& between)
@@ -247,13 +260,7 @@ void expect_same_state(const Simulation<double>& a, const Simulation<double>& b,
     for (std::size_t i = 0; i < f.size(); ++i)
         differing += f[i] != g[i];
     EXPECT_EQ(differing, 0u) << "populations differing between " << between;
-    if (!a.capsule())
-        return;
-    const std::vector<Vec3> x = a.capsule()->positions(), y = b.capsule()->positions();
-    std::size_t moved = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
-    EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
+    expect_same_membrane(a, b, between);
 }
 
 TEST(Distributed, TilesAndOneThreadPerFluidCellGiveTheBoxLaunchBitwise)
@@ -339,13 +346,7 @@ void expect_same_fluid(const Simulation<double>& a, const Simulation<double>& b,
     for (std::size_t i = 0; i < u.size(); ++i)
         differing += u[i] != w[i];
     EXPECT_EQ(differing, 0u) << "velocities differing between " << between;
-    if (!a.capsule())
-        return;
-    const std::vector<Vec3> x = a.capsule()->positions(), y = b.capsule()->positions();
-    std::size_t moved = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        moved += x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z;
-    EXPECT_EQ(moved, 0u) << "membrane nodes differing between " << between;
+    expect_same_membrane(a, b, between);
 }
 
 TEST(Distributed, SparseStorageGivesTheBoxBitwise)

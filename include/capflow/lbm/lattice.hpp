@@ -100,6 +100,11 @@ public:
     void load_populations(const std::vector<Real>& host);
 
 private:
+    /// f(index in the box layout, index in the store) for every population the sparse
+    /// storage holds (host).
+    template <class F>
+    void for_each_held_population(F f) const;
+
     LatticeShape m_shape;
     PopulationStorage m_storage;
     /// Per slice node its cell among a slice's stored ones, -1 where none (host).
