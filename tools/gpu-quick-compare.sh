@@ -38,9 +38,10 @@ solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)
 for dir in "${solvers[@]}"; do
   echo "=== $dir (commit $(cut -c1-7 "$dir/commit"))" | tee -a "$log"
-  # The first solver also launches the box in tiles and a thread per fluid cell (the box
-  # in rows is the default) and runs the wall rules in a pass of their own (--wall-stage,
-  # from cb1c4e6 on).
+  # The first solver also launches the box in tiles and a thread per fluid cell, and the
+  # sparse storage (--cells all; the scenes' own storage, sparse for a tube from d61fa29
+  # on, is what --scene times), and runs the wall rules in a pass of their own
+  # (--wall-stage, from cb1c4e6 on).
   cells=(--cells box) stages=(fused)
   [[ "$dir" == "${solvers[0]}" ]] && cells=(--cells all --wall-stage both) stages=(fused separate)
   export LD_LIBRARY_PATH="$PWD/$dir:$PWD/.carry/lib"
