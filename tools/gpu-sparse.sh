@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The sparse population storage against the box on the device, with the carried solver
-# (.carry/gpu-bin, tools/carry.sh --gpu-binary), in about a minute (55 s on an H200): the card's copy
-# rate (tools/pull_ceiling), the bitwise tests of the storages and launches on the GPU,
+# (.carry/gpu-bin, tools/carry.sh --gpu-binary), in about a minute (55 s on an H200):
+# the card's copy rate (tools/pull_ceiling), the bitwise tests of the storages and launches on the GPU,
 # the fused TRT-Bouzidi kernel (both storages, both wall stages, fp32 and fp64) on the
 # paper's lattice (80 x 80 x 320) and on the large one (320 x 320 x 640, 52 M cells in
 # the box), the Fig. 5 capsule step in both storages, and Nsight Compute's DRAM bytes
