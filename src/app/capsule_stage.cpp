@@ -236,8 +236,15 @@ void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
 template <class Real>
 void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
 {
+    const auto mark = [this](const char* stage) {
+        if (m_clock)
+            m_clock->mark(stage);
+    };
+    if (m_clock)
+        m_clock->begin();
     const Index n = m_membrane.n_nodes();
     fluid.velocity_in_slices(m_reach_first, m_reach_count, m_reach_rect, m_velocity.data());
+    mark("velocity in the reach");
 
     Vec3* x = m_x.data();
     Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
@@ -247,14 +254,18 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
         if (m_rk4) {
             // Stage j interpolates at x + c_j k_(j-1), computed in the interpolation itself.
             interpolate(x, k1);
+            mark("interpolation 1");
             interpolate(x, k2, k1, 0.5);
+            mark("interpolation 2");
             interpolate(x, k3, k2, 0.5);
+            mark("interpolation 3");
             ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k4, n, k1, k2, k3,
                                          m_layout);
         } else {
             ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n, nullptr,
                                          nullptr, nullptr, m_layout);
         }
+        mark("last interpolation + advance");
     } else if (m_rk4) {
         // Each stage's velocity is summed over the ranks before the next uses it.
         interpolate(x, k1);
@@ -264,24 +275,33 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
         for_each(n, [=] CAPFLOW_LAMBDA(Index i) {
             x[i] += (1.0 / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         });
+        mark("interpolations (summed over ranks) + advance");
     } else {
         interpolate(x, k1);
         for_each(n, [=] CAPFLOW_LAMBDA(Index i) { x[i] += k1[i]; });
+        mark("interpolation (summed over ranks) + advance");
     }
     // The owner (the rank holding the capsule's centre) projects the volume and computes
     // the membrane forces; the others receive its nodes and forces.
     const int owner_rank = m_slabs.n_ranks > 1 ? owner() : 0;
     if (m_slabs.rank == owner_rank) {
-        if (m_scene.capsule->volume_projection)
+        if (m_scene.capsule->volume_projection) {
             m_membrane.project_volume(x);
+            mark("volume projection");
+        }
         m_membrane.compute_forces(x, m_force.data());
+        mark("membrane forces");
     }
-    if (m_slabs.n_ranks > 1)
+    if (m_slabs.n_ranks > 1) {
         broadcast_from(owner_rank);
+        mark("broadcast of nodes and forces");
+    }
 
     start_summary(*m_summary, x, m_force.data(), n);
+    mark("node summary");
     m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
                        fluid.force_field(), force_bound(*m_summary));
+    mark("spreading");
 }
 
 template <class Real>

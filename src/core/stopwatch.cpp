@@ -1,7 +1,9 @@
 #include "capflow/core/stopwatch.hpp"
 
 #include "capflow/core/error.hpp"
+#include "capflow/core/stream.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #if defined(CAPFLOW_USE_CUDA)
@@ -56,6 +58,95 @@ double Stopwatch::stop()
     const auto end = std::chrono::steady_clock::now();
     return std::chrono::duration<double>(end - m_impl->begin).count();
 #endif
+}
+
+struct StageClock::Impl {
+    std::vector<std::string> names;         ///< every stage, in the order first marked
+    std::vector<std::vector<double>> times; ///< per stage, one entry per finished step
+    std::vector<std::size_t> marked;        ///< this step's stages, by index into names
+#if defined(CAPFLOW_USE_CUDA)
+    std::vector<cudaEvent_t> events; ///< [0] begin, [k] after marked[k - 1]
+#else
+    std::vector<std::chrono::steady_clock::time_point> events;
+#endif
+};
+
+StageClock::StageClock() : m_impl(std::make_unique<Impl>()) {}
+
+StageClock::~StageClock()
+{
+#if defined(CAPFLOW_USE_CUDA)
+    for (cudaEvent_t e : m_impl->events)
+        cudaEventDestroy(e);
+#endif
+}
+
+namespace {
+
+#if defined(CAPFLOW_USE_CUDA)
+void record_event(std::vector<cudaEvent_t>& events, std::size_t k)
+{
+    if (k == events.size()) {
+        events.emplace_back();
+        CAPFLOW_CUDA_CHECK(cudaEventCreate(&events.back()));
+    }
+    CAPFLOW_CUDA_CHECK(cudaEventRecord(events[k], detail::current_stream()));
+}
+#else
+void record_event(std::vector<std::chrono::steady_clock::time_point>& events, std::size_t k)
+{
+    if (k == events.size())
+        events.emplace_back();
+    events[k] = std::chrono::steady_clock::now();
+}
+#endif
+
+} // namespace
+
+void StageClock::begin()
+{
+    m_impl->marked.clear();
+    record_event(m_impl->events, 0);
+}
+
+void StageClock::mark(const char* stage)
+{
+    Impl& m = *m_impl;
+    const auto found = std::find(m.names.begin(), m.names.end(), stage);
+    const std::size_t index = static_cast<std::size_t>(found - m.names.begin());
+    if (found == m.names.end()) {
+        m.names.emplace_back(stage);
+        m.times.emplace_back();
+    }
+    m.marked.push_back(index);
+    record_event(m.events, m.marked.size());
+}
+
+void StageClock::finish()
+{
+    Impl& m = *m_impl;
+    for (std::size_t k = 0; k < m.marked.size(); ++k) {
+#if defined(CAPFLOW_USE_CUDA)
+        CAPFLOW_CUDA_CHECK(cudaEventSynchronize(m.events[k + 1]));
+        float milliseconds = 0.0f;
+        CAPFLOW_CUDA_CHECK(cudaEventElapsedTime(&milliseconds, m.events[k], m.events[k + 1]));
+        const double seconds = 1e-3 * static_cast<double>(milliseconds);
+#else
+        const double seconds = std::chrono::duration<double>(m.events[k + 1] - m.events[k]).count();
+#endif
+        m.times[m.marked[k]].push_back(seconds);
+    }
+}
+
+std::vector<std::pair<std::string, double>> StageClock::medians() const
+{
+    std::vector<std::pair<std::string, double>> out;
+    for (std::size_t i = 0; i < m_impl->names.size(); ++i) {
+        std::vector<double> t = m_impl->times[i];
+        std::sort(t.begin(), t.end());
+        out.emplace_back(m_impl->names[i], t.empty() ? 0.0 : t[t.size() / 2]);
+    }
+    return out;
 }
 
 } // namespace capflow

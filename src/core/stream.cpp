@@ -14,9 +14,8 @@ const Stream* current = nullptr;
 /// Which scratch slots the living streams hold (slot 0 is the default stream's).
 std::array<bool, detail::max_stream_slots> slot_taken{true};
 
-} // namespace
-
-Stream::Stream(bool high_priority)
+/// The lowest free scratch slot (not yet taken: a failed creation holds none).
+int free_slot()
 {
     int slot = 1;
     while (slot < detail::max_stream_slots && slot_taken[static_cast<std::size_t>(slot)])
@@ -24,6 +23,14 @@ Stream::Stream(bool high_priority)
     if (slot == detail::max_stream_slots)
         throw Error("more than " + std::to_string(detail::max_stream_slots - 1) +
                     " device streams at once");
+    return slot;
+}
+
+} // namespace
+
+Stream::Stream(bool high_priority)
+{
+    const int slot = free_slot();
 #if defined(CAPFLOW_USE_CUDA)
     // Lower numbers are higher priorities; the range is the device's.
     int lowest = 0, highest = 0;
@@ -38,6 +45,14 @@ Stream::Stream(bool high_priority)
     slot_taken[static_cast<std::size_t>(slot)] = true;
     m_slot = slot;
 }
+
+#if defined(CAPFLOW_USE_CUDA)
+Stream::Stream(cudaStream_t adopted) : m_handle(adopted)
+{
+    m_slot = free_slot();
+    slot_taken[static_cast<std::size_t>(m_slot)] = true;
+}
+#endif
 
 Stream::~Stream()
 {

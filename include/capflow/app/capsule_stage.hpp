@@ -10,6 +10,7 @@
 #include "capflow/analysis/capsule_shape.hpp"
 #include "capflow/app/fluid_simulation.hpp"
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/core/stopwatch.hpp"
 #include "capflow/ibm/coupling.hpp"
 #include "capflow/ibm/force_spreading.hpp"
 #include "capflow/membrane/membrane.hpp"
@@ -84,6 +85,10 @@ public:
         m_spreading.set_layout(layout);
     }
 
+    /// Marks each stage of couple() on `clock` (null: none), for bench's breakdown of the
+    /// chain.
+    void set_stage_clock(StageClock* clock) { m_clock = clock; }
+
 private:
     /// Node positions and forces from `root` to every rank.
     void broadcast_from(int root);
@@ -109,6 +114,7 @@ private:
     SliceRect m_reach_rect;                   ///< and the part of them the stencils reach
     std::unique_ptr<PendingNodeSummary> m_summary;
     std::vector<std::string> m_stages;
+    StageClock* m_clock = nullptr;
 };
 
 extern template class CapsuleStage<float>;

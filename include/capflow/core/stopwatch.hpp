@@ -2,6 +2,9 @@
 /// Times device work: CUDA events on the GPU backend, a steady clock on the CPU.
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace capflow {
 
@@ -15,6 +18,29 @@ public:
     void start();
     /// Stops, waits for the device, and returns the elapsed time in seconds.
     double stop();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// Times the stages of a chain of device work queued in the current stream, one step at
+/// a time: begin(), then mark(stage) after each stage's work is queued, then finish() to
+/// wait and add each stage's time since the mark before to its list. On the GPU these
+/// are events in the stream (the chain's own time, gaps between its kernels included); on
+/// the CPU the work has run when mark() is called.
+class StageClock {
+public:
+    StageClock();
+    ~StageClock();
+    StageClock(const StageClock&) = delete;
+    StageClock& operator=(const StageClock&) = delete;
+
+    void begin();
+    void mark(const char* stage);
+    void finish();
+    /// The stages in the order first marked, with the median of their times in seconds.
+    std::vector<std::pair<std::string, double>> medians() const;
 
 private:
     struct Impl;
