@@ -6,10 +6,6 @@ add_library(capflow_core core/error.cpp core/device_memory.cpp core/stream.cpp c
 capflow_device_sources(capflow_core core/multiprocessor_partition.cpp)
 target_include_directories(capflow_core PUBLIC ${CAPFLOW_INCLUDE})
 target_link_libraries(capflow_core PUBLIC capflow_options)
-if(CAPFLOW_ENABLE_CUDA)
-  # Green contexts (the multiprocessor partition) are in the driver API only.
-  target_link_libraries(capflow_core PRIVATE CUDA::cuda_driver)
-endif()
 
 add_library(capflow_lbm)
 capflow_device_sources(capflow_lbm lbm/lattice.cpp lbm/fluid_kernels.cpp

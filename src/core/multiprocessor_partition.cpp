@@ -9,20 +9,73 @@
 
 #if defined(CAPFLOW_USE_CUDA)
 #include <cuda.h>
+#include <cudaTypedefs.h>
 #endif
 
 namespace capflow {
 
 #if defined(CAPFLOW_USE_CUDA)
 
+namespace {
+
+/// The driver functions the split needs, found through the runtime (cudaGetDriverEntryPoint
+/// ByVersion): linking libcuda itself would tie every binary to a machine with a driver,
+/// and the build machines have none.
+struct Driver {
+    PFN_cuGetErrorName_v6000 get_error_name = nullptr;
+    PFN_cuDeviceGet_v2000 device_get = nullptr;
+    PFN_cuDeviceGetDevResource_v12040 device_get_resource = nullptr;
+    PFN_cuDevSmResourceSplitByCount_v12040 split_by_count = nullptr;
+    PFN_cuDevResourceGenerateDesc_v12040 generate_desc = nullptr;
+    PFN_cuGreenCtxCreate_v12040 green_create = nullptr;
+    PFN_cuGreenCtxDestroy_v12040 green_destroy = nullptr;
+    PFN_cuGreenCtxStreamCreate_v12050 green_stream_create = nullptr;
+    std::string missing; ///< the first function the driver lacks; empty: all found
+};
+
+template <class F>
+void find_entry(const char* symbol, unsigned version, F& function, std::string& missing)
+{
+    void* address = nullptr;
+    cudaDriverEntryPointQueryResult found{};
+    if (cudaGetDriverEntryPointByVersion(symbol, &address, version, cudaEnableDefault, &found) !=
+            cudaSuccess ||
+        found != cudaDriverEntryPointSuccess || address == nullptr) {
+        cudaGetLastError();
+        if (missing.empty())
+            missing = symbol;
+        return;
+    }
+    function = reinterpret_cast<F>(address);
+}
+
+const Driver& driver()
+{
+    static const Driver d = [] {
+        Driver r;
+        find_entry("cuGetErrorName", 6000, r.get_error_name, r.missing);
+        find_entry("cuDeviceGet", 2000, r.device_get, r.missing);
+        find_entry("cuDeviceGetDevResource", 12040, r.device_get_resource, r.missing);
+        find_entry("cuDevSmResourceSplitByCount", 12040, r.split_by_count, r.missing);
+        find_entry("cuDevResourceGenerateDesc", 12040, r.generate_desc, r.missing);
+        find_entry("cuGreenCtxCreate", 12040, r.green_create, r.missing);
+        find_entry("cuGreenCtxDestroy", 12040, r.green_destroy, r.missing);
+        find_entry("cuGreenCtxStreamCreate", 12050, r.green_stream_create, r.missing);
+        return r;
+    }();
+    return d;
+}
+
+} // namespace
+
 struct MultiprocessorPartition::Contexts {
     CUgreenCtx coupling{}, fluid{};
     ~Contexts()
     {
         if (coupling)
-            cuGreenCtxDestroy(coupling);
+            driver().green_destroy(coupling);
         if (fluid)
-            cuGreenCtxDestroy(fluid);
+            driver().green_destroy(fluid);
     }
 };
 
@@ -34,7 +87,7 @@ std::string failure(const char* call, CUresult result)
     if (result == CUDA_SUCCESS)
         return {};
     const char* name = nullptr;
-    cuGetErrorName(result, &name);
+    driver().get_error_name(result, &name);
     return std::string(call) + ": " + (name ? name : "unknown error");
 }
 
@@ -67,9 +120,14 @@ CUdevResource device_multiprocessors(CUdevice& device, std::string& why_not)
     CAPFLOW_CUDA_CHECK(cudaGetDevice(&device_index));
     CAPFLOW_CUDA_CHECK(cudaFree(nullptr)); // the primary context exists before the split
     CUdevResource all{};
-    if (!(why_not = failure("cuDeviceGet", cuDeviceGet(&device, device_index))).empty() ||
+    const Driver& d = driver();
+    if (!d.missing.empty()) {
+        why_not = "the driver has no " + d.missing + " (green contexts need CUDA 12.5 or later)";
+        return all;
+    }
+    if (!(why_not = failure("cuDeviceGet", d.device_get(&device, device_index))).empty() ||
         !(why_not = failure("cuDeviceGetDevResource",
-                            cuDeviceGetDevResource(device, &all, CU_DEV_RESOURCE_TYPE_SM)))
+                            d.device_get_resource(device, &all, CU_DEV_RESOURCE_TYPE_SM)))
              .empty())
         all.sm.smCount = 0;
     return all;
@@ -104,8 +162,8 @@ std::unique_ptr<MultiprocessorPartition> MultiprocessorPartition::make(int coupl
     }
     if (!(why_not =
               failure("cuDevSmResourceSplitByCount",
-                      cuDevSmResourceSplitByCount(&share, &n_groups, &all, &rest, 0,
-                                                  static_cast<unsigned>(coupling_multiprocessors))))
+                      driver().split_by_count(&share, &n_groups, &all, &rest, 0,
+                                              static_cast<unsigned>(coupling_multiprocessors))))
              .empty())
         return nullptr;
     if (n_groups != 1 || rest.sm.smCount == 0) {
@@ -115,33 +173,33 @@ std::unique_ptr<MultiprocessorPartition> MultiprocessorPartition::make(int coupl
     std::unique_ptr<MultiprocessorPartition> p(new MultiprocessorPartition);
     p->m_contexts = std::make_unique<Contexts>();
     CUdevResourceDesc share_desc{}, rest_desc{};
-    if (!(why_not = failure("cuDevResourceGenerateDesc",
-                            cuDevResourceGenerateDesc(&share_desc, &share, 1)))
+    if (!(why_not =
+              failure("cuDevResourceGenerateDesc", driver().generate_desc(&share_desc, &share, 1)))
              .empty() ||
         !(why_not =
-              failure("cuDevResourceGenerateDesc", cuDevResourceGenerateDesc(&rest_desc, &rest, 1)))
+              failure("cuDevResourceGenerateDesc", driver().generate_desc(&rest_desc, &rest, 1)))
              .empty() ||
-        !(why_not =
-              failure("cuGreenCtxCreate", cuGreenCtxCreate(&p->m_contexts->coupling, share_desc,
-                                                           device, CU_GREEN_CTX_DEFAULT_STREAM)))
+        !(why_not = failure("cuGreenCtxCreate",
+                            driver().green_create(&p->m_contexts->coupling, share_desc, device,
+                                                  CU_GREEN_CTX_DEFAULT_STREAM)))
              .empty() ||
-        !(why_not =
-              failure("cuGreenCtxCreate", cuGreenCtxCreate(&p->m_contexts->fluid, rest_desc, device,
-                                                           CU_GREEN_CTX_DEFAULT_STREAM)))
+        !(why_not = failure("cuGreenCtxCreate",
+                            driver().green_create(&p->m_contexts->fluid, rest_desc, device,
+                                                  CU_GREEN_CTX_DEFAULT_STREAM)))
              .empty())
         return nullptr;
     int lowest = 0, highest = 0;
     CAPFLOW_CUDA_CHECK(cudaDeviceGetStreamPriorityRange(&lowest, &highest));
     CUstream coupling{}, fluid{};
     if (!(why_not = failure("cuGreenCtxStreamCreate",
-                            cuGreenCtxStreamCreate(&coupling, p->m_contexts->coupling,
-                                                   CU_STREAM_NON_BLOCKING, highest)))
+                            driver().green_stream_create(&coupling, p->m_contexts->coupling,
+                                                         CU_STREAM_NON_BLOCKING, highest)))
              .empty())
         return nullptr;
     p->m_coupling_stream = std::make_unique<Stream>(coupling);
-    if (!(why_not = failure(
-              "cuGreenCtxStreamCreate",
-              cuGreenCtxStreamCreate(&fluid, p->m_contexts->fluid, CU_STREAM_NON_BLOCKING, lowest)))
+    if (!(why_not = failure("cuGreenCtxStreamCreate",
+                            driver().green_stream_create(&fluid, p->m_contexts->fluid,
+                                                         CU_STREAM_NON_BLOCKING, lowest)))
              .empty())
         return nullptr;
     p->m_fluid_stream = std::make_unique<Stream>(fluid);
