@@ -3,7 +3,9 @@
 # shared ones, on the device, with the carried solver (.carry/gpu-bin, tools/carry.sh
 # --gpu-binary): the carried test suites first (tools/gpu-carried-tests.sh; the bitwise
 # overlap tests include the split), then the Fig. 5 step (sparse storage, fp32 and fp64)
-# with 0 (shared), 8, 16, 24 and 32 multiprocessors kept for the coupling.
+# with 0 (shared), 8, 16, 24 and 32 multiprocessors kept for the coupling, the chain's
+# stages timed alone and beside the fluid in each, then every row of the scene's bench
+# with 16 kept.
 # Results: $OUT/partition.txt, $OUT/bench-partition.jsonl, $OUT/carried-tests.txt.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-partition.sh [counts]
 set -uo pipefail
@@ -29,7 +31,12 @@ for prec in fp32 fp64; do
   sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml > "$work/fig5_$prec.toml"
   say "Fig. 5 step, $prec, sparse, coupling multiprocessors $counts"
   timeout 150 "$capflow" bench --scene "$work/fig5_$prec.toml" --steps 200 --repeats 5 --warmup 50 \
-    --coupling-multiprocessors "$counts" --json "$json" 2>&1 \
-    | grep -E "^scene|^full step|^fluid only|^capsule stages|own SMs|error" | tee -a "$log"
+    --coupling-multiprocessors "$counts" --json "$json" 2>&1 | tee -a "$log"
+  # Every row of the scene's bench with 16 kept for the coupling (the other coupling
+  # layout, the chain beside the fluid as the scene runs it).
+  sed "s/^precision = .*/&\ncoupling_multiprocessors = 16/" "$work/fig5_$prec.toml" > "$work/fig5_${prec}_split.toml"
+  say "Fig. 5 step, $prec, sparse, the scene with coupling_multiprocessors = 16"
+  timeout 120 "$capflow" bench --scene "$work/fig5_${prec}_split.toml" --steps 200 --repeats 5 \
+    --warmup 50 --json "$json" 2>&1 | tee -a "$log"
 done
 rm -rf "$work"
