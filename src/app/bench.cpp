@@ -159,16 +159,15 @@ double median_per_step(const BenchOptions& o, Work work)
 /// A chain's stages and the median of each one's time [s], in the order they run.
 using StageTimes = std::vector<std::pair<std::string, double>>;
 
-/// The capsule chain's stages while `work` runs steps, one host wait a step.
+/// The capsule chain's stages while `work` runs steps.
 template <class Real, class Work>
 StageTimes chain_stages(const BenchOptions& o, Simulation<Real>& sim, Work work)
 {
     StageClock clock;
     sim.capsule()->set_stage_clock(&clock);
-    for (int s = 0; s < o.steps; ++s) {
+    for (int s = 0; s < o.steps; ++s)
         work();
-        clock.finish();
-    }
+    clock.finish();
     sim.capsule()->set_stage_clock(nullptr);
     return clock.medians();
 }
@@ -234,8 +233,7 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
         step_again = slowest(median_per_step(o, [&] { sim.advance(); }));
     }
     // The step with each multiprocessor split asked for, then the scene's again.
-    // With the chain's stages timed beside the fluid in each (the host waits for the
-    // chain every step there, so it does not queue a step ahead as in the timed steps).
+    // With the chain's stages timed beside the fluid in each.
     struct SplitStep {
         int asked;
         std::string split;

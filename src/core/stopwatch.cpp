@@ -63,12 +63,19 @@ double Stopwatch::stop()
 struct StageClock::Impl {
     std::vector<std::string> names;         ///< every stage, in the order first marked
     std::vector<std::vector<double>> times; ///< per stage, one entry per finished step
-    std::vector<std::size_t> marked;        ///< this step's stages, by index into names
+    /// Per step not yet finished, its stages by index into names, and its marks: [0] at
+    /// begin(), [k] after stage k - 1. Kept until finish(), so the host queues steps
+    /// ahead of the device as it does untimed.
+    struct Step {
+        std::vector<std::size_t> stages;
 #if defined(CAPFLOW_USE_CUDA)
-    std::vector<cudaEvent_t> events; ///< [0] begin, [k] after marked[k - 1]
+        std::vector<cudaEvent_t> marks;
 #else
-    std::vector<std::chrono::steady_clock::time_point> events;
+        std::vector<std::chrono::steady_clock::time_point> marks;
 #endif
+    };
+    std::vector<Step> pending;
+    std::size_t n_pending = 0; ///< steps of pending in use (their events are reused)
 };
 
 StageClock::StageClock() : m_impl(std::make_unique<Impl>()) {}
@@ -76,28 +83,29 @@ StageClock::StageClock() : m_impl(std::make_unique<Impl>()) {}
 StageClock::~StageClock()
 {
 #if defined(CAPFLOW_USE_CUDA)
-    for (cudaEvent_t e : m_impl->events)
-        cudaEventDestroy(e);
+    for (Impl::Step& step : m_impl->pending)
+        for (cudaEvent_t e : step.marks)
+            cudaEventDestroy(e);
 #endif
 }
 
 namespace {
 
 #if defined(CAPFLOW_USE_CUDA)
-void record_event(std::vector<cudaEvent_t>& events, std::size_t k)
+void record_mark(std::vector<cudaEvent_t>& marks, std::size_t k)
 {
-    if (k == events.size()) {
-        events.emplace_back();
-        CAPFLOW_CUDA_CHECK(cudaEventCreate(&events.back()));
+    if (k == marks.size()) {
+        marks.emplace_back();
+        CAPFLOW_CUDA_CHECK(cudaEventCreate(&marks.back()));
     }
-    CAPFLOW_CUDA_CHECK(cudaEventRecord(events[k], detail::current_stream()));
+    CAPFLOW_CUDA_CHECK(cudaEventRecord(marks[k], detail::current_stream()));
 }
 #else
-void record_event(std::vector<std::chrono::steady_clock::time_point>& events, std::size_t k)
+void record_mark(std::vector<std::chrono::steady_clock::time_point>& marks, std::size_t k)
 {
-    if (k == events.size())
-        events.emplace_back();
-    events[k] = std::chrono::steady_clock::now();
+    if (k == marks.size())
+        marks.emplace_back();
+    marks[k] = std::chrono::steady_clock::now();
 }
 #endif
 
@@ -105,8 +113,12 @@ void record_event(std::vector<std::chrono::steady_clock::time_point>& events, st
 
 void StageClock::begin()
 {
-    m_impl->marked.clear();
-    record_event(m_impl->events, 0);
+    Impl& m = *m_impl;
+    if (m.n_pending == m.pending.size())
+        m.pending.emplace_back();
+    Impl::Step& step = m.pending[m.n_pending++];
+    step.stages.clear();
+    record_mark(step.marks, 0);
 }
 
 void StageClock::mark(const char* stage)
@@ -118,24 +130,31 @@ void StageClock::mark(const char* stage)
         m.names.emplace_back(stage);
         m.times.emplace_back();
     }
-    m.marked.push_back(index);
-    record_event(m.events, m.marked.size());
+    Impl::Step& step = m.pending[m.n_pending - 1];
+    step.stages.push_back(index);
+    record_mark(step.marks, step.stages.size());
 }
 
 void StageClock::finish()
 {
     Impl& m = *m_impl;
-    for (std::size_t k = 0; k < m.marked.size(); ++k) {
+    for (std::size_t s = 0; s < m.n_pending; ++s) {
+        const Impl::Step& step = m.pending[s];
+        for (std::size_t k = 0; k < step.stages.size(); ++k) {
 #if defined(CAPFLOW_USE_CUDA)
-        CAPFLOW_CUDA_CHECK(cudaEventSynchronize(m.events[k + 1]));
-        float milliseconds = 0.0f;
-        CAPFLOW_CUDA_CHECK(cudaEventElapsedTime(&milliseconds, m.events[k], m.events[k + 1]));
-        const double seconds = 1e-3 * static_cast<double>(milliseconds);
+            CAPFLOW_CUDA_CHECK(cudaEventSynchronize(step.marks[k + 1]));
+            float milliseconds = 0.0f;
+            CAPFLOW_CUDA_CHECK(
+                cudaEventElapsedTime(&milliseconds, step.marks[k], step.marks[k + 1]));
+            const double seconds = 1e-3 * static_cast<double>(milliseconds);
 #else
-        const double seconds = std::chrono::duration<double>(m.events[k + 1] - m.events[k]).count();
+            const double seconds =
+                std::chrono::duration<double>(step.marks[k + 1] - step.marks[k]).count();
 #endif
-        m.times[m.marked[k]].push_back(seconds);
+            m.times[step.stages[k]].push_back(seconds);
+        }
     }
+    m.n_pending = 0;
 }
 
 std::vector<std::pair<std::string, double>> StageClock::medians() const

@@ -34,8 +34,9 @@ TEST(StageClock, TimesEachStageOfEveryStep)
             touch(data.data(), n, 1);
             clock.mark("every other step");
         }
-        clock.finish();
     }
+    // The five steps are collected at once, as bench does after its timed steps.
+    clock.finish();
     const auto medians = clock.medians();
     ASSERT_EQ(medians.size(), 3u);
     EXPECT_EQ(medians[0].first, "short");

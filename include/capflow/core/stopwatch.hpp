@@ -24,11 +24,12 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
-/// Times the stages of a chain of device work queued in the current stream, one step at
-/// a time: begin(), then mark(stage) after each stage's work is queued, then finish() to
-/// wait and add each stage's time since the mark before to its list. On the GPU these
-/// are events in the stream (the chain's own time, gaps between its kernels included); on
-/// the CPU the work has run when mark() is called.
+/// Times the stages of a chain of device work queued in the current stream, step by
+/// step: begin() at a step's start, mark(stage) after each stage's work is queued, and
+/// finish() after any number of steps, which waits for them and adds each stage's time
+/// since the mark before to its list. The host keeps queuing steps ahead of the device
+/// until finish(). On the GPU the marks are events in the stream (the chain's own time,
+/// gaps between its kernels included); on the CPU the work has run when mark() is called.
 class StageClock {
 public:
     StageClock();
