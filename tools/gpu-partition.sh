@@ -39,4 +39,11 @@ for prec in fp32 fp64; do
   timeout 120 "$capflow" bench --scene "$work/fig5_${prec}_split.toml" --steps 200 --repeats 5 \
     --warmup 50 --json "$json" 2>&1 | tee -a "$log"
 done
+# The cheaper node advance with the split (fp32): what RK4's three extra interpolations
+# cost when the chain has multiprocessors of its own.
+sed "s/^coupling_multiprocessors = 16/&\nmembrane_integrator = \"euler\"/" "$work/fig5_fp32_split.toml" \
+  > "$work/fig5_fp32_split_euler.toml"
+say "Fig. 5 step, fp32, sparse, coupling_multiprocessors = 16, explicit Euler"
+timeout 120 "$capflow" bench --scene "$work/fig5_fp32_split_euler.toml" --steps 200 --repeats 5 \
+  --warmup 50 --json "$json" 2>&1 | grep -E "^full step|^fluid only|^capsule stages|^sum" | tee -a "$log"
 rm -rf "$work"
