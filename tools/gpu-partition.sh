@@ -6,7 +6,9 @@
 # with 0 (shared), 8, 16, 24 and 32 multiprocessors kept for the coupling, the chain's
 # stages timed alone and beside the fluid in each, then every row of the scene's bench
 # with 16 kept.
-# Results: $OUT/partition.txt, $OUT/bench-partition.jsonl, $OUT/carried-tests.txt.
+# Last, the ceiling tool (.carry/tools/pull_ceiling) with the dense tube's rows aligned.
+# Results: $OUT/partition.txt, $OUT/bench-partition.jsonl, $OUT/carried-tests.txt,
+# $OUT/pull-ceiling.txt.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-partition.sh [counts]
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -47,3 +49,9 @@ say "Fig. 5 step, fp32, sparse, coupling_multiprocessors = 16, explicit Euler"
 timeout 120 "$capflow" bench --scene "$work/fig5_fp32_split_euler.toml" --steps 200 --repeats 5 \
   --warmup 50 --json "$json" 2>&1 | grep -E "^full step|^fluid only|^capsule stages|^sum" | tee -a "$log"
 rm -rf "$work"
+# The ceiling tool's dense tube with rows aligned to a sector or a line (tube-d32B,
+# tube-d128B) against unaligned (tube-dens) and the box: whether the sparse storage's
+# rows that start anywhere hold it below the box's rate.
+say "pull ceiling: the dense tube aligned"
+timeout 90 .carry/tools/pull_ceiling > "$out/pull-ceiling.txt" 2>&1
+grep -E "copy|tube-d|^pull\+BGK .*block 256 min_blocks 1" "$out/pull-ceiling.txt" | tee -a "$log"

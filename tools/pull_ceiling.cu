@@ -233,6 +233,9 @@ struct DenseTube {
     unsigned per_slice, ny, nz;
 };
 
+// A slot of the aligned dense tube that holds no cell (its thread returns at once).
+constexpr unsigned padding_slot = 0xffffffffu;
+
 // The compact index within a slice of (x, y), or -1 where (x, y) is solid.
 __host__ __device__ int dense_index(const DenseTube& t, int x, int y)
 {
@@ -250,6 +253,8 @@ __global__ void __launch_bounds__(block, min_blocks)
     if (cell >= n)
         return;
     const unsigned z = cell / t.per_slice, xy = t.cell_xy[cell - z * t.per_slice];
+    if (xy == padding_slot)
+        return;
     const int x = int(xy & 0xffff), y = int(xy >> 16);
     Real p[19];
 #pragma unroll
@@ -444,26 +449,40 @@ void run_tube(Box b, double peak)
 // The dense tube's row tables and cell list, checked on the host against the box's mask
 // for every fluid cell and link before any timing (a wrong index would time another
 // access pattern).
+// With align > 1, each row's run starts at a slot congruent to its first x modulo align
+// (padding slots before it), and a slice holds a multiple of align slots: cell (x, y, z)
+// then sits at x modulo align as in a box whose rows are a multiple of align long, so the
+// warps' accesses of the populations with c_x = 0 start on a sector (align = 32 B / the
+// population's size) or a line (128 B), instead of anywhere. Whether the dense tube's
+// rows that start anywhere are what keeps it below the box.
 template <class Real, int block, int min_blocks>
-void run_tube_dense(Box b, double peak)
+void run_tube_dense(Box b, double peak, unsigned align = 1)
 {
     std::vector<int> first_x(b.ny, 0), end_x(b.ny, 0), row_start(b.ny, 0);
     std::vector<unsigned> cell_xy;
     for (unsigned y = 0; y < b.ny; ++y) {
-        row_start[y] = int(cell_xy.size());
         for (unsigned x = 0; x < b.nx; ++x)
             if (in_tube(b, int(x), int(y))) {
                 if (end_x[y] == 0)
                     first_x[y] = int(x);
                 end_x[y] = int(x) + 1;
-                cell_xy.push_back(x | y << 16);
             }
+        while (end_x[y] > 0 && cell_xy.size() % align != unsigned(first_x[y]) % align)
+            cell_xy.push_back(padding_slot);
+        row_start[y] = int(cell_xy.size());
+        for (int x = first_x[y]; x < end_x[y]; ++x)
+            cell_xy.push_back(unsigned(x) | unsigned(y) << 16);
     }
+    while (cell_xy.size() % align != 0)
+        cell_xy.push_back(padding_slot);
+    std::size_t n_fluid = 0;
+    for (const unsigned xy : cell_xy)
+        n_fluid += xy != padding_slot;
     const DenseTube host{
         first_x.data(), end_x.data(), row_start.data(), cell_xy.data(), unsigned(cell_xy.size()),
         b.ny,           b.nz};
     for (unsigned i = 0; i < host.per_slice; ++i)
-        for (int q = 0; q < 19; ++q) {
+        for (int q = 0; q < 19 && cell_xy[i] != padding_slot; ++q) {
             const int x = int(cell_xy[i] & 0xffff) - cx(q), y = int(cell_xy[i] >> 16) - cy(q);
             const int j = dense_index(host, x, y);
             const bool fluid = in_tube(b, x, y);
@@ -480,7 +499,9 @@ void run_tube_dense(Box b, double peak)
     const float ms = time_two_buffers<Real>(n, [&](const Real* from, Real* to) {
         tube_dense_kernel<Real, block, min_blocks><<<blocks, block>>>(from, to, tube);
     });
-    report("tube-dens", sizeof(Real), b, block, min_blocks, ms, peak, double(n));
+    const std::string name = align > 1 ? "tube-d" + std::to_string(align * sizeof(Real)) + "B"
+                                       : std::string("tube-dens");
+    report(name.c_str(), sizeof(Real), b, block, min_blocks, ms, peak, double(n_fluid) * b.nz);
     for (void* p : std::initializer_list<void*>{first_d, end_d, start_d, xy_d})
         CHECK(cudaFree(p));
 }
@@ -502,6 +523,8 @@ void sweep(Box b, double peak)
     run_tube<Real, 1, 256, 1>(b, peak);
     run_tube<Real, 2, 256, 1>(b, peak);
     run_tube_dense<Real, 256, 1>(b, peak);
+    run_tube_dense<Real, 256, 1>(b, peak, 32 / sizeof(Real));
+    run_tube_dense<Real, 256, 1>(b, peak, 128 / sizeof(Real));
 }
 
 } // namespace
