@@ -233,7 +233,7 @@ struct DenseTube {
     unsigned per_slice, ny, nz;
 };
 
-// A slot of the aligned dense tube that holds no cell (its thread returns at once).
+// A slot of the aligned dense tube that holds no cell (its thread writes zeros).
 constexpr unsigned padding_slot = 0xffffffffu;
 
 // The compact index within a slice of (x, y), or -1 where (x, y) is solid.
@@ -253,8 +253,14 @@ __global__ void __launch_bounds__(block, min_blocks)
     if (cell >= n)
         return;
     const unsigned z = cell / t.per_slice, xy = t.cell_xy[cell - z * t.per_slice];
-    if (xy == padding_slot)
+    if (xy == padding_slot) {
+        // Padding is written (the rest state), so that no sector is written in part: a
+        // partial sector is read back from memory before it is stored.
+#pragma unroll
+        for (int q = 0; q < 19; ++q)
+            g[size_t(q) * n + cell] = Real(0);
         return;
+    }
     const int x = int(xy & 0xffff), y = int(xy >> 16);
     Real p[19];
 #pragma unroll
