@@ -3,7 +3,6 @@ set(CAPFLOW_INCLUDE ${PROJECT_SOURCE_DIR}/include)
 
 add_library(capflow_core core/error.cpp core/device_memory.cpp core/stream.cpp core/stopwatch.cpp
             core/device_info.cpp)
-capflow_device_sources(capflow_core core/multiprocessor_partition.cpp)
 target_include_directories(capflow_core PUBLIC ${CAPFLOW_INCLUDE})
 target_link_libraries(capflow_core PUBLIC capflow_options)
 

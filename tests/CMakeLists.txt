@@ -15,7 +15,7 @@ function(capflow_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp core/test_multiprocessor_partition.cpp
+capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp
              core/test_stage_clock.cpp
              LIBS capflow_core)
 capflow_test(test_lbm unit DEVICE SOURCES lbm/test_d3q19.cpp lbm/test_collision.cpp lbm/test_stream.cpp

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 namespace capflow::app {
@@ -172,28 +171,6 @@ StageTimes chain_stages(const BenchOptions& o, Simulation<Real>& sim, Work work)
     return clock.medians();
 }
 
-/// The counts of --coupling-multiprocessors ("0,16,32"); none where it is empty.
-std::vector<int> multiprocessor_counts(const std::string& list)
-{
-    std::vector<int> counts;
-    std::stringstream items(list);
-    std::string item;
-    while (std::getline(items, item, ',')) {
-        std::size_t used = 0;
-        int n = -1;
-        try {
-            n = std::stoi(item, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != item.size() || n < 0)
-            throw InputError("--coupling-multiprocessors",
-                             "is '" + list + "'; allowed: counts 0 and up, comma-separated");
-        counts.push_back(n);
-    }
-    return counts;
-}
-
 /// The stages of a scene's step timed apart: the whole step, the fluid alone and the
 /// capsule's coupling alone (interpolation, advance, membrane forces, spreading).
 template <class Real>
@@ -232,33 +209,12 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
         step_again = slowest(median_per_step(o, [&] { sim.advance(); }));
     }
-    // The step with each multiprocessor split asked for, then the scene's again.
-    // With the chain's stages timed beside the fluid in each.
-    struct SplitStep {
-        int asked;
-        std::string split;
-        double step;
-        StageTimes chain;
-    };
-    std::vector<SplitStep> split_steps;
-    if (sim.capsule())
-        for (const int n : multiprocessor_counts(o.coupling_multiprocessors)) {
-            const std::string split = sim.fluid().set_coupling_multiprocessors(n);
-            const double t = slowest(median_per_step(o, [&] { sim.advance(); }));
-            split_steps.push_back({n, split, t, chain_stages(o, sim, [&] { sim.advance(); })});
-        }
-    if (!split_steps.empty())
-        sim.fluid().set_coupling_multiprocessors(scene.numerics.coupling_multiprocessors);
-    // The chain's stages alone and, without splits asked for, beside the fluid as the
-    // scene runs it.
+    // The chain's stages alone and beside the fluid.
     std::vector<std::pair<std::string, StageTimes>> chains;
     if (sim.capsule()) {
         chains.emplace_back("alone",
                             chain_stages(o, sim, [&] { sim.capsule()->advance(sim.fluid()); }));
-        if (split_steps.empty())
-            chains.emplace_back("beside", chain_stages(o, sim, [&] { sim.advance(); }));
-        for (const SplitStep& s : split_steps)
-            chains.emplace_back(s.asked > 0 ? fmt::format("{} own", s.asked) : "shared", s.chain);
+        chains.emplace_back("beside", chain_stages(o, sim, [&] { sim.advance(); }));
     }
     // The same step with the coupling queued before the fluid, not beside it.
     const double sequential =
@@ -303,19 +259,6 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
                    "full step again", 1e3 * step_again);
         fmt::print(shown, "{:<28} {:>12.4f}\n", fmt::format("capsule, {}", ibm::to_string(other)),
                    1e3 * capsule_in[slot(other)]);
-        for (const SplitStep& s : split_steps) {
-            fmt::print(shown, "{:<28} {:>12.4f}   (/ fluid = {:.3f}; {})\n",
-                       fmt::format("full step, {} own SMs", s.asked), 1e3 * s.step, s.step / fluid,
-                       s.split);
-            if (json && comm.is_root())
-                *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", "
-                                     "\"precision\": \"{}\", \"ranks\": {}, "
-                                     "\"coupling_multiprocessors\": {}, \"split\": \"{}\", "
-                                     "\"step_s\": {:.6e}, \"fluid_s\": {:.6e}}}\n",
-                                     query_device().name, scene.name,
-                                     io::to_string(scene.numerics.precision), comm.size(), s.asked,
-                                     s.split, s.step, fluid);
-        }
     }
     if (!chains.empty()) {
         fmt::print(shown, "{:<32}", "chain stage [ms]");

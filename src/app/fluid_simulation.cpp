@@ -109,8 +109,6 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     lbm::initialise_equilibrium(m_lattice, uz_slice, force);
     if (m_mass_correction)
         m_target_mass = total_mass();
-    if (scene.capsule)
-        m_stages.push_back(set_coupling_multiprocessors(n.coupling_multiprocessors));
     if (m_slabs.n_ranks > 1)
         m_stages.push_back("halo: z-slabs over " + std::to_string(m_slabs.n_ranks) +
                            " ranks, 5 populations per face, " +
@@ -183,72 +181,24 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
         first = 2;
         count = nl - 2;
     }
-    if (m_partition) {
-        // The unforced slices on the fluid's multiprocessors, after the wall pass; the
-        // forced ones on every multiprocessor once the coupling is done, beside the rest
-        // of the unforced; the next step's work after both.
-        m_unforced_ready.record();
-        if (count > 0) {
-            const StreamScope in(m_partition->fluid_stream());
-            m_unforced_ready.wait();
-            stream_collide(first, count, Slices::unforced);
-            m_unforced_done.record();
-        }
-        {
-            const StreamScope in(m_partition->coupling_stream());
-            m_fluid_ready.wait();
-            coupling();
-            m_coupled.record();
-        }
-        m_coupled.wait();
-        if (count > 0) {
-            stream_collide(first, count, Slices::forced);
-            m_unforced_done.wait();
-        }
-    } else {
-        if (count > 0)
-            stream_collide(first, count, Slices::unforced);
-        if (!m_coupling_stream)
-            m_coupling_stream = std::make_unique<Stream>(true);
-        {
-            // The host waits in the coupling's copies and collectives for this stream
-            // alone: the unforced slices queued above run meanwhile.
-            const StreamScope in(*m_coupling_stream);
-            m_fluid_ready.wait();
-            coupling();
-            m_coupled.record();
-        }
-        m_coupled.wait();
-        if (count > 0)
-            stream_collide(first, count, Slices::forced);
+    if (count > 0)
+        stream_collide(first, count, Slices::unforced);
+    if (!m_coupling_stream)
+        m_coupling_stream = std::make_unique<Stream>(true);
+    {
+        // The host waits in the coupling's copies and collectives for this stream alone:
+        // the unforced slices queued above run meanwhile.
+        const StreamScope in(*m_coupling_stream);
+        m_fluid_ready.wait();
+        coupling();
+        m_coupled.record();
     }
+    m_coupled.wait();
+    if (count > 0)
+        stream_collide(first, count, Slices::forced);
     if (!faces_first)
         m_halo.start(m_lattice.next_populations());
     finish_step();
-}
-
-template <class Real>
-std::string FluidSimulation<Real>::set_coupling_multiprocessors(int n)
-{
-    m_partition.reset();
-    if (n <= 0)
-        return "coupling beside the unforced fluid slices, on shared multiprocessors";
-    std::string why_not;
-    const int most = MultiprocessorPartition::most_for_coupling();
-    if (most > 0 && n > most)
-        throw InputError("numerics.coupling_multiprocessors",
-                         "is " + std::to_string(n) + "; this device allows 0 (shared) to " +
-                             std::to_string(most));
-    m_partition = MultiprocessorPartition::make(n, why_not);
-    if (!m_partition)
-        return "coupling beside the unforced fluid slices, on shared multiprocessors (" +
-               std::to_string(n) + " of its own asked for; no split: " + why_not + ")";
-    return "coupling on " + std::to_string(m_partition->coupling_multiprocessors()) +
-           " multiprocessors of its own (a probe ran on " +
-           std::to_string(m_partition->coupling_multiprocessors_seen()) +
-           "), the unforced fluid slices beside it on " +
-           std::to_string(m_partition->fluid_multiprocessors()) + " (" +
-           std::to_string(m_partition->fluid_multiprocessors_seen()) + ")";
 }
 
 template <class Real>

@@ -105,9 +105,6 @@ int main(int argc, char** argv)
     bench->add_option("--json", bench_options.json, "append results as JSON lines to this file");
     bench->add_option("--scene", bench_options.scene,
                       "time the stages of a scene's step (fluid, capsule) instead");
-    bench->add_option("--coupling-multiprocessors", bench_options.coupling_multiprocessors,
-                      "with --scene: also time the step with these multiprocessors kept for "
-                      "the coupling (comma-separated, 0 = shared)");
     bench->add_option("--check", bench_options.check,
                       "compare with a baseline (an earlier --json file); exit 5 if slower");
     bench->add_option("--check-tolerance", bench_options.check_tolerance,

@@ -46,14 +46,6 @@ Stream::Stream(bool high_priority)
     m_slot = slot;
 }
 
-#if defined(CAPFLOW_USE_CUDA)
-Stream::Stream(cudaStream_t adopted) : m_handle(adopted)
-{
-    m_slot = free_slot();
-    slot_taken[static_cast<std::size_t>(m_slot)] = true;
-}
-#endif
-
 Stream::~Stream()
 {
 #if defined(CAPFLOW_USE_CUDA)

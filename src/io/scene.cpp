@@ -230,9 +230,6 @@ NumericsScene read_numerics(SectionReader& r, const ChannelScene& channel, bool 
         n.membrane_integrator = r.choice("membrane_integrator", "rk4", {"euler", "rk4"}) == "euler"
                                     ? MembraneIntegrator::euler
                                     : MembraneIntegrator::rk4;
-        // Checked against the device's count where the split is made (FluidSimulation).
-        n.coupling_multiprocessors =
-            r.integer("coupling_multiprocessors", n.coupling_multiprocessors, 0, 1024);
     }
     return n;
 }

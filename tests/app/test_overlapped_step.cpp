@@ -8,14 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <string>
 #include <vector>
 
 namespace capflow::app {
 namespace {
 
-/// Runs the scene overlapped and in sequence for 150 steps; the two must agree bitwise.
-void expect_overlap_equals_sequence(const std::string& numerics)
+void expect_overlap_equals_sequence()
 {
     // Released at z0 = 0.97 L, the capsule's reach wraps through the periodic end: the
     // forced slices are two runs, at both ends of the lattice, and the unforced slices
@@ -37,7 +35,7 @@ initial_axial_position = 0.97
 mesh_level = 3
 [run]
 t_star_end = 1.0
-)" + numerics,
+)",
                                             "overlap.toml");
     Simulation<double> overlapped(scene, parallel::Communicator::self());
     Simulation<double> in_sequence(scene, parallel::Communicator::self());
@@ -68,16 +66,7 @@ t_star_end = 1.0
 
 TEST(OverlappedStep, EqualsTheCouplingThenTheFluidBitwiseAcrossThePeriodicEnd)
 {
-    expect_overlap_equals_sequence("");
-}
-
-TEST(OverlappedStep, OnSplitMultiprocessorsEqualsTheCouplingThenTheFluidBitwise)
-{
-    // On a GPU the coupling gets 16 multiprocessors, the unforced slices the rest, and
-    // the forced slices run beside the unforced ones' tail: three streams whose order
-    // only events keep. Where no split can be made (the CPU backend) the step shares the
-    // multiprocessors and the test checks that path again.
-    expect_overlap_equals_sequence("[numerics]\ncoupling_multiprocessors = 16\n");
+    expect_overlap_equals_sequence();
 }
 
 } // namespace

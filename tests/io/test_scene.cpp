@@ -123,16 +123,6 @@ TEST(Scene, RefusesWrongTypesAndRanges)
     const std::string storage = error_of("[numerics]\nstorage = \"dense\"\n");
     EXPECT_NE(storage.find("numerics.storage"), std::string::npos);
     EXPECT_NE(storage.find("box | sparse"), std::string::npos);
-    // The coupling's own multiprocessors: with a capsule only, a count from 0 (shared).
-    const std::string split = error_of("[capsule]\n[numerics]\ncoupling_multiprocessors = -1\n");
-    EXPECT_NE(split.find("numerics.coupling_multiprocessors"), std::string::npos);
-    EXPECT_NE(split.find("[0, 1024]"), std::string::npos);
-    EXPECT_NE(error_of("[numerics]\ncoupling_multiprocessors = 16\n")
-                  .find("numerics.coupling_multiprocessors"),
-              std::string::npos);
-    EXPECT_EQ(parse_scene("[capsule]\n[numerics]\ncoupling_multiprocessors = 16\n", "split.toml")
-                  .numerics.coupling_multiprocessors,
-              16);
 }
 
 TEST(Scene, ReportsTomlSyntaxErrors)

@@ -46,9 +46,6 @@ struct BenchOptions {
     double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
     std::string json;                ///< write results as JSON lines here too
     std::string scene; ///< time the stages of this scene's full step instead (capsule cost)
-    /// With a scene: the full step also with these multiprocessors kept for the coupling
-    /// (comma-separated counts, 0 = shared; numerics.coupling_multiprocessors).
-    std::string coupling_multiprocessors;
     std::string check; ///< compare with this baseline (JSON lines of an earlier --json)
     /// Allowed loss against the baseline: medians of repeats on one card spread by ~1-2 %,
     /// so 5 % is a change in the code or the card, not noise.

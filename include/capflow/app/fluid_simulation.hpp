@@ -6,7 +6,6 @@
 /// wall rule -> swap. Diagnostics read the moments at sample times only.
 
 #include "capflow/analysis/exact_flow.hpp"
-#include "capflow/core/multiprocessor_partition.hpp"
 #include "capflow/core/stream.hpp"
 #include "capflow/geometry/wall_links.hpp"
 #include "capflow/io/scene.hpp"
@@ -69,12 +68,6 @@ public:
     /// ranks the host blocks in the coupling's exchanges while the queued slices run; the
     /// slab's faces go first and their halo travels meanwhile, unless a face is forced.
     void advance_with_coupling(const std::function<void()>& coupling);
-    /// Keeps `n` multiprocessors for the coupling of advance_with_coupling() and runs the
-    /// unforced slices on the rest (n = 0: all shared). Returns what the step now does,
-    /// for the stage list; where the device or backend cannot split, says why and shares.
-    /// Throws InputError naming numerics.coupling_multiprocessors if n exceeds what the
-    /// device can split off.
-    std::string set_coupling_multiprocessors(int n);
     /// The halo exchange alone (start and finish) on the current populations: refreshes
     /// the ghosts with what they already hold; for timing the exchange.
     void exchange_halo();
@@ -158,9 +151,8 @@ private:
     lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
     lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it
     int m_forced_first = 0, m_forced_count = 0;
-    std::unique_ptr<Stream> m_coupling_stream;            ///< made at the first coupled step
-    std::unique_ptr<MultiprocessorPartition> m_partition; ///< none: shared multiprocessors
-    StreamEvent m_fluid_ready, m_coupled, m_unforced_ready, m_unforced_done;
+    std::unique_ptr<Stream> m_coupling_stream; ///< made at the first coupled step
+    StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
     bool m_mass_correction = false;
     double m_target_mass = 0.0; ///< total rho - 1 over fluid cells held by the correction

@@ -17,21 +17,13 @@ public:
     /// queued blocks of normal streams: a short kernel chain beside a long kernel then
     /// waits for a few blocks, not for the long kernel.
     explicit Stream(bool high_priority);
-#if defined(CAPFLOW_USE_CUDA)
-    /// Takes a stream made elsewhere (in a green context: MultiprocessorPartition); it is
-    /// destroyed with this object.
-    explicit Stream(cudaStream_t adopted);
-#endif
     ~Stream();
     Stream(const Stream&) = delete;
     Stream& operator=(const Stream&) = delete;
 
     /// Index of this stream's scratch memory (reductions), 1 and up; 0 is the default
     /// stream's.
-    int slot() const
-    {
-        return m_slot;
-    }
+    int slot() const { return m_slot; }
 #if defined(CAPFLOW_USE_CUDA)
     cudaStream_t handle() const
     {

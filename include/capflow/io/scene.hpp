@@ -64,9 +64,6 @@ struct NumericsScene {
     lbm::PopulationStorage storage = lbm::PopulationStorage::box;     ///< read: sparse for a tube
     ibm::DeltaKind delta = ibm::DeltaKind::peskin4;                   ///< with a capsule only
     MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4; ///< with a capsule only
-    /// With a capsule, on a GPU: multiprocessors kept for the coupling while the unforced
-    /// fluid slices run on the rest (0: both share all of them). Speed only, never results.
-    int coupling_multiprocessors = 0;
 };
 
 struct RunScene {
