@@ -1,27 +1,26 @@
 #!/usr/bin/env bash
 # The paper's Fig. 5 case (Re = 10, Ca = 0.05, f* = 0.02, A = 2, 32 cells per diameter)
-# end to end to t* = 400 on the device with the carried solver (.carry/gpu-bin), with
-# `coupling_multiprocessors` kept for the coupling (0: shared), and its r_c/R compared
-# with the twentieth session's run of the same scene (shared multiprocessors; the split
-# must not change a digit). Results: $OUT/fig5-split/ (log, timeseries, summary).
-# Usage (repository root, GPU machine): tools/gpu-fig5-run.sh [multiprocessors] [fp32|fp64]
+# end to end to t* = 400 on the device with the carried solver (.carry/gpu-bin); in fp32
+# its r_c/R and every other column are compared with the twentieth session's run of the
+# same scene (a change that only reorders work must not change a digit).
+# Results: $OUT/fig5-run/ (timeseries, summary) and $OUT/fig5-run.log.
+# Usage (repository root, GPU machine): tools/gpu-fig5-run.sh [fp32|fp64]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
-split=${1:-16}
-prec=${2:-fp32}
+prec=${1:-fp32}
 export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 scene=$(mktemp --suffix=.toml)
-sed -e "s/^precision = .*/precision = \"$prec\"\ncoupling_multiprocessors = $split/" \
-  -e "s/^t_star_end = .*/t_star_end = 400.0/" inputs/paper/fig5_ca0.05_A2.toml > "$scene"
-run=$out/fig5-split
+sed -e "s/^precision = .*/precision = \"$prec\"/" -e "s/^t_star_end = .*/t_star_end = 400.0/" \
+  inputs/paper/fig5_ca0.05_A2.toml > "$scene"
+run=$out/fig5-run
 rm -rf "$run"
-.carry/gpu-bin/capflow run "$scene" --out "$run" > "$out/fig5-split.log" 2>&1
-echo "exit $?" >> "$out/fig5-split.log"
-grep -E "coupling|^done|exit" "$out/fig5-split.log"
-reference=docs/data/h200-2026-12-20-twentieth/fig5-sparse-t400/timeseries.csv
-[[ "$prec" == fp32 ]] && python3 tools/compare_runs.py "$(dirname "$reference")" "$run" --files timeseries.csv --tol 0 \
-  2>&1 | tail -4
+.carry/gpu-bin/capflow run "$scene" --out "$run" > "$out/fig5-run.log" 2>&1
+echo "exit $?" >> "$out/fig5-run.log"
+grep -E "^done|exit" "$out/fig5-run.log"
+reference=docs/data/h200-2026-12-20-twentieth/fig5-sparse-t400
+[[ "$prec" == fp32 ]] && python3 tools/compare_runs.py "$reference" "$run" --files timeseries.csv \
+  --tol 0 2>&1 | tail -2
 rm -f "$scene"

@@ -181,6 +181,55 @@ TEST(Launch, ReduceIntoLeavesTheExactSumOnTheDevice)
     EXPECT_EQ(sum_of_indices_on_device(1), 0.0);
 }
 
+#if defined(CAPFLOW_USE_CUDA)
+/// The harmonic sum left on the device by reduce_into.
+double harmonic_sum_on_device(Index n)
+{
+    DeviceBuffer<double> result(1);
+    reduce_into(
+        n, 0.0, [=] CAPFLOW_LAMBDA(Index i) { return 1.0 / (1.0 + static_cast<double>(i)); },
+        result.data());
+    return result.to_host()[0];
+}
+
+/// The tree of the GPU's block_sum over 256 values, on the host.
+double block_tree(std::vector<double> v)
+{
+    for (std::size_t stride = v.size() / 2; stride > 0; stride /= 2)
+        for (std::size_t t = 0; t < stride; ++t)
+            v[t] = v[t] + v[t + stride];
+    return v[0];
+}
+
+TEST(Launch, ReduceIntoAddsInTheBlocksThenPartialsOrder)
+{
+    // One launch: each of the 1024 blocks sums its grid-strided terms and its tree, the
+    // last block to finish the partials in the same two stages. Emulated here term by
+    // term, the sum must come out bitwise: the harmonic terms round differently in any
+    // other order. Three reductions in a row: the finished-block count starts at zero
+    // each time.
+    const Index n = 1000003, threads = 256, blocks = 1024;
+    const auto term = [](Index i) {
+        return 1.0 / (1.0 + static_cast<double>(i));
+    };
+    std::vector<double> partial(static_cast<std::size_t>(blocks));
+    for (Index b = 0; b < blocks; ++b) {
+        std::vector<double> lane(static_cast<std::size_t>(threads), 0.0);
+        for (Index t = 0; t < threads; ++t)
+            for (Index i = b * threads + t; i < n; i += blocks * threads)
+                lane[static_cast<std::size_t>(t)] += term(i);
+        partial[static_cast<std::size_t>(b)] = block_tree(lane);
+    }
+    std::vector<double> lane(static_cast<std::size_t>(threads), 0.0);
+    for (Index t = 0; t < threads; ++t)
+        for (Index i = t; i < blocks; i += threads)
+            lane[static_cast<std::size_t>(t)] += partial[static_cast<std::size_t>(i)];
+    const double expected = block_tree(lane);
+    for (int repeat = 0; repeat < 3; ++repeat)
+        EXPECT_EQ(harmonic_sum_on_device(n), expected) << "reduction " << repeat;
+}
+#endif
+
 TEST(Launch, GroupSumsAddTheLanesInTheWarpTreeOrder)
 {
     // Lane l adds lane l + 16, then l + 8, 4, 2, 1. With 1e16 in lane 0 (spacing 2 there)
