@@ -203,11 +203,11 @@ double block_tree(std::vector<double> v)
 
 TEST(Launch, ReduceIntoAddsInTheBlocksThenPartialsOrder)
 {
-    // One launch: each of the 1024 blocks sums its grid-strided terms and its tree, the
-    // last block to finish the partials in the same two stages. Emulated here term by
-    // term, the sum must come out bitwise: the harmonic terms round differently in any
-    // other order. Three reductions in a row: the finished-block count starts at zero
-    // each time.
+    // Each of the 1024 blocks sums its grid-strided terms and its tree; the partials are
+    // added in the same two stages by one block. Emulated here term by term, the sum must
+    // come out bitwise: the harmonic terms round differently in any other order, so a
+    // change in how the reduction is launched (one kernel instead of two, say) must keep
+    // this order. Three reductions in a row: no state carries over from one to the next.
     const Index n = 1000003, threads = 256, blocks = 1024;
     const auto term = [](Index i) {
         return 1.0 / (1.0 + static_cast<double>(i));

@@ -87,59 +87,17 @@ __global__ void __launch_bounds__(block_size)
         out[segment] = sum;
 }
 
-/// T read from global memory at the L2 cache, past this multiprocessor's L1: partial sums
-/// that other blocks of the same kernel wrote.
+/// Sums n partial sums in one block, in a fixed order, into *result.
 template <class T>
-__device__ T load_from_l2(const T* p)
-{
-    static_assert(sizeof(T) % sizeof(unsigned) == 0, "load_from_l2 moves 32-bit words");
-    constexpr int n_words = static_cast<int>(sizeof(T) / sizeof(unsigned));
-    const auto* words = reinterpret_cast<const unsigned*>(p);
-    unsigned loaded[n_words];
-    for (int w = 0; w < n_words; ++w)
-        loaded[w] = __ldcg(words + w);
-    T v;
-    __builtin_memcpy(&v, loaded, sizeof(T));
-    return v;
-}
-
-/// reduce_kernel and sum_partials_kernel in one launch: each block writes its partial sum,
-/// and the block that finishes last (counted in *finished) adds the partials in
-/// sum_partials_kernel's order, so the result is theirs bitwise. It writes *result, and
-/// *mirror where given (mapped host memory: the host reads it after the kernel, with no
-/// copy queued behind it), and leaves *finished at zero for the next reduction in the
-/// stream. One kernel fewer in a chain of dependent small ones.
-template <class T, class F>
 __global__ void __launch_bounds__(block_size)
-    reduce_once_kernel(Index n, T identity, F f, T* partial, unsigned* finished, T* result,
-                       T* mirror)
+    sum_partials_kernel(Index n, T identity, const T* partial, T* result)
 {
     T sum = identity;
-    for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
-         i += static_cast<Index>(gridDim.x) * block_size)
-        sum = sum + f(i);
+    for (Index i = threadIdx.x; i < n; i += block_size)
+        sum = sum + partial[i];
     sum = block_sum(sum);
-    __shared__ bool last;
-    if (threadIdx.x == 0) {
-        partial[blockIdx.x] = sum;
-        // The partial reaches the L2 before the count says so.
-        __threadfence();
-        last = atomicAdd(finished, 1u) == gridDim.x - 1;
-    }
-    __syncthreads();
-    if (!last)
-        return;
-    __threadfence();
-    T total = identity;
-    for (Index i = threadIdx.x; i < static_cast<Index>(gridDim.x); i += block_size)
-        total = total + load_from_l2(partial + i);
-    total = block_sum(total);
-    if (threadIdx.x == 0) {
-        *result = total;
-        if (mirror)
-            *mirror = total;
-        *finished = 0;
-    }
+    if (threadIdx.x == 0)
+        *result = sum;
 }
 
 /// Device memory for the partial sums of reductions, grown on demand and kept: a
@@ -154,17 +112,6 @@ T* reduction_scratch(Index n)
     if (buffer.size() < static_cast<std::size_t>(n))
         buffer = DeviceBuffer<T>(static_cast<std::size_t>(n));
     return buffer.data();
-}
-
-/// The count of finished blocks of reduce_once_kernel in the current stream (zero between
-/// reductions; one per stream, as the scratch).
-inline unsigned* reduction_counter()
-{
-    static DeviceBuffer<unsigned> counters[max_stream_slots];
-    DeviceBuffer<unsigned>& counter = counters[current_stream_slot()];
-    if (counter.size() == 0)
-        counter = DeviceBuffer<unsigned>(std::vector<unsigned>{0u});
-    return counter.data();
 }
 
 /// n values of a device array to the host.
@@ -271,9 +218,8 @@ T reduce(Index n, T identity, F f)
     return sum;
 }
 
-/// A reduction the host collects later: start() queues it behind the work already queued;
-/// its last block writes the result into mapped host memory as well as onto the device;
-/// value() waits for it.
+/// A reduction the host collects later: start() queues it, and the copy of its result
+/// into pinned host memory, behind the work already queued; value() waits for both.
 /// Work the host queues in between keeps the device busy while the host waits, so a
 /// per-step reduction whose result is needed only at the next step costs no idle gap.
 template <class T>
@@ -282,12 +228,7 @@ public:
     PendingSum()
     {
         m_device = reduction_result();
-        // Mapped: the reduction's last block writes the sum here itself, so no copy
-        // waits in the stream behind it.
-        CAPFLOW_CUDA_CHECK(
-            cudaHostAlloc(reinterpret_cast<void**>(&m_host), sizeof(T), cudaHostAllocMapped));
-        CAPFLOW_CUDA_CHECK(
-            cudaHostGetDevicePointer(reinterpret_cast<void**>(&m_host_on_device), m_host, 0));
+        CAPFLOW_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&m_host), sizeof(T)));
         CAPFLOW_CUDA_CHECK(cudaEventCreateWithFlags(&m_done, cudaEventDisableTiming));
     }
     ~PendingSum()
@@ -319,15 +260,13 @@ private:
     }
     T* m_device = nullptr;
     T* m_host = nullptr;
-    T* m_host_on_device = nullptr; ///< m_host as kernels address it
     cudaEvent_t m_done{};
 };
 
 /// The sum of reduce(n, identity, f) written to *result, a backend scalar, without a
-/// return to the host: kernels that read it next stay queued behind it. One launch (the
-/// last block adds the partials); *mirror, where given, gets the sum too.
+/// return to the host: kernels that read it next stay queued behind it.
 template <class T, class F>
-void reduce_into(Index n, T identity, F f, T* result, T* mirror = nullptr)
+void reduce_into(Index n, T identity, F f, T* result)
 {
     Index n_blocks = (n + detail::block_size - 1) / detail::block_size;
     if (n_blocks > detail::max_reduce_blocks)
@@ -335,9 +274,11 @@ void reduce_into(Index n, T identity, F f, T* result, T* mirror = nullptr)
     if (n_blocks < 1)
         n_blocks = 1;
     T* partial = detail::reduction_scratch<T>(n_blocks);
-    detail::reduce_once_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
-                                 detail::current_stream()>>>(
-        n, identity, f, partial, detail::reduction_counter(), result, mirror);
+    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
+                            detail::current_stream()>>>(n, identity, f, partial);
+    CAPFLOW_CHECK_LAUNCH();
+    detail::sum_partials_kernel<<<1, detail::block_size, 0, detail::current_stream()>>>(
+        n_blocks, identity, partial, result);
     CAPFLOW_CHECK_LAUNCH();
 }
 
@@ -345,7 +286,9 @@ template <class T>
 template <class F>
 void PendingSum<T>::start(Index n, T identity, F f)
 {
-    reduce_into(n, identity, f, m_device, m_host_on_device);
+    reduce_into(n, identity, f, m_device);
+    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(m_host, m_device, sizeof(T), cudaMemcpyDeviceToHost,
+                                       detail::current_stream()));
     CAPFLOW_CUDA_CHECK(cudaEventRecord(m_done, detail::current_stream()));
 }
 
