@@ -9,17 +9,8 @@
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-chain.sh [no-run]
 set -uo pipefail
 cd "$(dirname "$0")/.."
-out=${OUT:-out}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-log=$out/chain.txt
-json=$out/bench-chain.jsonl
-: > "$log"
-export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-capflow=.carry/gpu-bin/capflow
-say() { echo "=== $* ($(date +%T))" | tee -a "$log"; }
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee -a "$log"
-echo "solver commit $(cut -c1-7 .carry/gpu-bin/commit)" | tee -a "$log"
+source tools/gpu-session.sh
+begin_log chain
 say "carried test suites"
 OUT=$out timeout 240 tools/gpu-carried-tests.sh > /dev/null 2>&1
 cat "$out/carried-tests.txt" >> "$log"

@@ -7,17 +7,14 @@
 # Usage (repository root, GPU machine): tools/gpu-fig5-run.sh [fp32|fp64]
 set -uo pipefail
 cd "$(dirname "$0")/.."
-out=${OUT:-out}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
+source tools/gpu-session.sh
 prec=${1:-fp32}
-export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 scene=$(mktemp --suffix=.toml)
 sed -e "s/^precision = .*/precision = \"$prec\"/" -e "s/^t_star_end = .*/t_star_end = 400.0/" \
   inputs/paper/fig5_ca0.05_A2.toml > "$scene"
 run=$out/fig5-run
 rm -rf "$run"
-.carry/gpu-bin/capflow run "$scene" --out "$run" > "$out/fig5-run.log" 2>&1
+"$capflow" run "$scene" --out "$run" > "$out/fig5-run.log" 2>&1
 echo "exit $?" >> "$out/fig5-run.log"
 grep -E "^done|exit" "$out/fig5-run.log"
 reference=docs/data/h200-2026-12-20-twentieth/fig5-sparse-t400

@@ -10,18 +10,8 @@
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-sparse.sh
 set -uo pipefail
 cd "$(dirname "$0")/.."
-out=${OUT:-out}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-log=$out/sparse.txt
-json=$out/bench-sparse.jsonl
-: > "$log"
-export PATH=/usr/local/cuda/bin:$PATH
-export LD_LIBRARY_PATH=$PWD/.carry/gpu-bin:$PWD/.carry/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-capflow=.carry/gpu-bin/capflow
-say() { echo "=== $* ($(date +%T))" | tee -a "$log"; }
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee -a "$log"
-echo "solver commit $(cut -c1-7 .carry/gpu-bin/commit)" | tee -a "$log"
+source tools/gpu-session.sh
+begin_log sparse
 say "pull ceiling (the card's copy rate)"
 timeout 90 .carry/tools/pull_ceiling > "$out/pull-ceiling.txt" 2>&1
 grep -E "copy|tube" "$out/pull-ceiling.txt" | head -12 | tee -a "$log"
