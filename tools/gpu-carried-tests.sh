@@ -1,18 +1,16 @@
 #!/usr/bin/env bash
 # The unit and validation tests on the GPU without a build there: the test binaries
 # `tools/carry.sh --gpu-binary` built on the CPU machine (CUDA backend, no MPI or HDF5,
-# in .carry/gpu-bin/tests). The tests that need MPI or HDF5 are not among them; the full
+# in .carry/gpu-bin/tests, or $CAPFLOW_BIN/tests). The tests that need MPI or HDF5 are not among them; the full
 # suite runs with tools/gpu-check.sh. Results in $OUT/carried-tests.txt, one line a binary.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-carried-tests.sh
 set -uo pipefail
 cd "$(dirname "$0")/.."
-out=${OUT:-out}
-mkdir -p "$out"
+source tools/gpu-session.sh
 log=$out/carried-tests.txt
-export LD_LIBRARY_PATH="$PWD/.carry/gpu-bin:$PWD/.carry/lib:${LD_LIBRARY_PATH:-}"
-echo "test binaries of commit $(cut -c1-7 .carry/gpu-bin/commit)" | tee "$log"
+echo "test binaries of commit $(cut -c1-7 "$bin/commit") ($bin)" | tee "$log"
 failed=0
-for test in .carry/gpu-bin/tests/test_*; do
+for test in "$bin"/tests/test_*; do
   name=$(basename "$test")
   start=$(date +%s)
   if "$test" --gtest_brief=1 > "$out/$name.log" 2>&1; then status=passed; else status=FAILED; failed=1; fi
