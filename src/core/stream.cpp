@@ -14,8 +14,9 @@ const Stream* current = nullptr;
 /// Which scratch slots the living streams hold (slot 0 is the default stream's).
 std::array<bool, detail::max_stream_slots> slot_taken{true};
 
-/// The lowest free scratch slot (not yet taken: a failed creation holds none).
-int free_slot()
+} // namespace
+
+Stream::Stream(bool high_priority)
 {
     int slot = 1;
     while (slot < detail::max_stream_slots && slot_taken[static_cast<std::size_t>(slot)])
@@ -23,14 +24,6 @@ int free_slot()
     if (slot == detail::max_stream_slots)
         throw Error("more than " + std::to_string(detail::max_stream_slots - 1) +
                     " device streams at once");
-    return slot;
-}
-
-} // namespace
-
-Stream::Stream(bool high_priority)
-{
-    const int slot = free_slot();
 #if defined(CAPFLOW_USE_CUDA)
     // Lower numbers are higher priorities; the range is the device's.
     int lowest = 0, highest = 0;

@@ -13,7 +13,7 @@
 namespace capflow::app {
 namespace {
 
-void expect_overlap_equals_sequence()
+TEST(OverlappedStep, EqualsTheCouplingThenTheFluidBitwiseAcrossThePeriodicEnd)
 {
     // Released at z0 = 0.97 L, the capsule's reach wraps through the periodic end: the
     // forced slices are two runs, at both ends of the lattice, and the unforced slices
@@ -62,11 +62,6 @@ t_star_end = 1.0
     EXPECT_EQ(node_difference, 0.0);
     // The capsule felt the flow: its nodes are no longer where they started.
     EXPECT_GT(overlapped.capsule()->sample().z_over_D, 0.97 * 8.0 / 5.0);
-}
-
-TEST(OverlappedStep, EqualsTheCouplingThenTheFluidBitwiseAcrossThePeriodicEnd)
-{
-    expect_overlap_equals_sequence();
 }
 
 } // namespace
