@@ -10,6 +10,8 @@ source tools/gpu-session.sh
 log=$out/carried-tests.txt
 echo "test binaries of commit $(cut -c1-7 "$bin/commit") ($bin)" | tee "$log"
 failed=0
+# A build carried for timing only holds no test binaries: nothing to run.
+shopt -s nullglob
 for test in "$bin"/tests/test_*; do
   name=$(basename "$test")
   start=$(date +%s)
