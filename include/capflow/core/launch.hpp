@@ -13,6 +13,7 @@
 #include "capflow/core/config.hpp"
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/error.hpp"
+#include "capflow/core/residency_cap.hpp"
 #include "capflow/core/stream.hpp"
 
 #include <algorithm>
@@ -301,8 +302,14 @@ void for_each(Index n, F f)
     if (n <= 0)
         return;
     const auto n_blocks = static_cast<unsigned>((n + block_threads - 1) / block_threads);
+    // Shared memory only to hold blocks off the multiprocessors (ResidencyCap).
+    const std::size_t shared = detail::residency_cap_bytes();
+    if (shared > 0)
+        CAPFLOW_CUDA_CHECK(cudaFuncSetAttribute(
+            detail::for_each_kernel<min_blocks, block_threads, F>,
+            cudaFuncAttributeMaxDynamicSharedMemorySize, static_cast<int>(shared)));
     detail::for_each_kernel<min_blocks, block_threads>
-        <<<n_blocks, block_threads, 0, detail::current_stream()>>>(n, f);
+        <<<n_blocks, block_threads, shared, detail::current_stream()>>>(n, f);
     CAPFLOW_CHECK_LAUNCH();
 }
 
