@@ -2,6 +2,8 @@
 
 #include "capflow/core/error.hpp"
 
+#include <algorithm>
+
 #if defined(CAPFLOW_USE_CUDA)
 #include <cuda_runtime.h>
 #endif
@@ -28,8 +30,11 @@ std::size_t residency_cap_bytes_for(int blocks, std::size_t shared_per_multiproc
 {
     if (blocks <= 0 || shared_per_multiprocessor <= kept_free)
         return 0;
-    const std::size_t per_block =
-        (shared_per_multiprocessor - kept_free) / static_cast<std::size_t>(blocks);
+    const auto k = static_cast<std::size_t>(blocks);
+    std::size_t per_block = (shared_per_multiprocessor - kept_free) / k;
+    // Where the bytes kept free would hold one block more, keep fewer: that block must
+    // not fit.
+    per_block = std::max(per_block, shared_per_multiprocessor / (k + 1) + 1);
     return per_block > reserved_per_block ? per_block - reserved_per_block : 0;
 }
 

@@ -33,7 +33,8 @@ std::size_t residency_cap_bytes();
 /// The dynamic shared memory per block that leaves at most `blocks` blocks on one
 /// multiprocessor of `shared_per_multiprocessor` bytes, `reserved_per_block` of which
 /// each block takes for the system, with `kept_free` bytes left over for other kernels'
-/// blocks (0 where no cap is asked for or none fits).
+/// blocks where that leaves no room for one block more (0 where no cap is asked for or
+/// none fits).
 std::size_t residency_cap_bytes_for(int blocks, std::size_t shared_per_multiprocessor,
                                     std::size_t reserved_per_block, std::size_t kept_free);
 
