@@ -2,7 +2,7 @@
 set(CAPFLOW_INCLUDE ${PROJECT_SOURCE_DIR}/include)
 
 add_library(capflow_core core/error.cpp core/device_memory.cpp core/stream.cpp core/stopwatch.cpp
-            core/device_info.cpp core/residency_cap.cpp)
+            core/device_info.cpp)
 target_include_directories(capflow_core PUBLIC ${CAPFLOW_INCLUDE})
 target_link_libraries(capflow_core PUBLIC capflow_options)
 

@@ -16,7 +16,7 @@ function(capflow_test name label)
 endfunction()
 
 capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp
-             core/test_stage_clock.cpp core/test_residency_cap.cpp
+             core/test_stage_clock.cpp
              LIBS capflow_core)
 capflow_test(test_lbm unit DEVICE SOURCES lbm/test_d3q19.cpp lbm/test_collision.cpp lbm/test_stream.cpp
              lbm/test_sector_fill.cpp

@@ -209,30 +209,12 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
         step_again = slowest(median_per_step(o, [&] { sim.advance(); }));
     }
-    // The step with fewer blocks of the unforced fluid kernel a multiprocessor, so that
-    // the chain's blocks beside it find registers free (ResidencyCap): one and two fewer
-    // than fit (fp32: 4 blocks of 256 threads, fp64: 5 of 128; StreamCollideShape).
-    const std::vector<int> residencies =
-        sizeof(Real) == sizeof(float) ? std::vector<int>{3, 2} : std::vector<int>{4, 3};
-    std::vector<double> step_capped;
-    if (sim.capsule())
-        for (const int blocks : residencies) {
-            sim.fluid().set_unforced_residency(blocks);
-            step_capped.push_back(slowest(median_per_step(o, [&] { sim.advance(); })));
-        }
-    sim.fluid().set_unforced_residency(0);
-    // The chain's stages alone and beside the fluid (and beside the capped fluid).
+    // The chain's stages alone and beside the fluid.
     std::vector<std::pair<std::string, StageTimes>> chains;
     if (sim.capsule()) {
         chains.emplace_back("alone",
                             chain_stages(o, sim, [&] { sim.capsule()->advance(sim.fluid()); }));
         chains.emplace_back("beside", chain_stages(o, sim, [&] { sim.advance(); }));
-        for (const int blocks : residencies) {
-            sim.fluid().set_unforced_residency(blocks);
-            chains.emplace_back(fmt::format("beside {}", blocks),
-                                chain_stages(o, sim, [&] { sim.advance(); }));
-        }
-        sim.fluid().set_unforced_residency(0);
     }
     // The same step with the coupling queued before the fluid, not beside it.
     const double sequential =
@@ -277,12 +259,6 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
                    "full step again", 1e3 * step_again);
         fmt::print(shown, "{:<28} {:>12.4f}\n", fmt::format("capsule, {}", ibm::to_string(other)),
                    1e3 * capsule_in[slot(other)]);
-        for (std::size_t k = 0; k < residencies.size(); ++k)
-            fmt::print(shown,
-                       "{:<28} {:>12.4f}   (/ fluid = {:.3f}; at most {} blocks of the unforced "
-                       "fluid kernel a multiprocessor)\n",
-                       fmt::format("full step, fluid {} a SM", residencies[k]),
-                       1e3 * step_capped[k], step_capped[k] / fluid, residencies[k]);
     }
     if (!chains.empty()) {
         fmt::print(shown, "{:<32}", "chain stage [ms]");
@@ -337,9 +313,6 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
                                  reference.mesh(), membrane::metis_node_order(reference.mesh()))));
     }
     const std::string device = query_device().name;
-    std::string capped;
-    for (std::size_t k = 0; k < step_capped.size(); ++k)
-        capped += fmt::format("{}\"{}\": {:.6e}", k ? ", " : "", residencies[k], step_capped[k]);
     if (json && comm.is_root())
         *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", \"precision\": \"{}\", "
                              "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
@@ -350,14 +323,13 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
                              "\"launch\": \"{}\", "
                              "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
                              "\"step_per_stencil_cell_s\": {:.6e}, \"step_again_s\": {:.6e}, "
-                             "\"capsule_per_stencil_cell_s\": {:.6e}, "
-                             "\"step_by_unforced_residency_s\": {{{}}}}}\n",
+                             "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
                              device, scene.name, io::to_string(scene.numerics.precision),
                              sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
                              capsule, halo, sim.fluid().halo_bytes(), mlups,
                              ibm::to_string(ibm::default_coupling_layout), o.wall_stage,
                              layout.name, step_in[0], capsule_in[0], step_in[1], step_again,
-                             capsule_in[1], capped);
+                             capsule_in[1]);
     if (baseline) {
         BenchKey key{{"device", device},
                      {"scene", scene.name},

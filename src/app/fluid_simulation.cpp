@@ -2,7 +2,6 @@
 
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/error.hpp"
-#include "capflow/core/residency_cap.hpp"
 
 #include <cmath>
 #include <limits>
@@ -182,10 +181,8 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
         first = 2;
         count = nl - 2;
     }
-    if (count > 0) {
-        const ResidencyCap room_for_the_coupling(m_unforced_residency);
+    if (count > 0)
         stream_collide(first, count, Slices::unforced);
-    }
     if (!m_coupling_stream)
         m_coupling_stream = std::make_unique<Stream>(true);
     {

@@ -39,16 +39,10 @@ t_star_end = 1.0
                                             "overlap.toml");
     Simulation<double> overlapped(scene, parallel::Communicator::self());
     Simulation<double> in_sequence(scene, parallel::Communicator::self());
-    // The unforced slices held to fewer blocks a multiprocessor (on the GPU) change
-    // where the blocks run, not what they compute.
-    Simulation<double> capped(scene, parallel::Communicator::self());
-    capped.fluid().set_unforced_residency(2);
     for (int s = 0; s < 150; ++s) {
         overlapped.advance();
         in_sequence.advance_in_sequence();
-        capped.advance();
     }
-    EXPECT_EQ(capped.fluid().slab_populations(), overlapped.fluid().slab_populations());
     // Every stage is deterministic (the spreading adds in fixed point), so the two runs
     // agree bitwise on any thread count. Coupling that read or wrote out of order would
     // differ by the spread force itself: forcing the slices before the coupling gives

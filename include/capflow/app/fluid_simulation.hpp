@@ -115,10 +115,6 @@ public:
     /// Where the wall rules run: in the fused step or in a pass before it (bench compares
     /// them; the results are the same bitwise).
     void set_wall_stage(lbm::WallStage stage) { m_lattice.set_wall_stage(stage); }
-    /// At most `blocks` blocks of the unforced slices' kernel a multiprocessor while the
-    /// coupling runs beside it (ResidencyCap; 0: as many as fit). bench compares them;
-    /// the results are the same bitwise.
-    void set_unforced_residency(int blocks) { m_unforced_residency = blocks; }
     /// The per-cell force field (3 n_cells, SoA), present when the scene has a capsule.
     Real* force_field() { return m_lattice.force_field(); }
     /// The global slices z_first .. z_first + n_z - 1 (mod nz) outside which the force
@@ -155,7 +151,6 @@ private:
     lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
     lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it
     int m_forced_first = 0, m_forced_count = 0;
-    int m_unforced_residency = 0; ///< blocks a multiprocessor beside the coupling (0: no cap)
     std::unique_ptr<Stream> m_coupling_stream; ///< made at the first coupled step
     StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
