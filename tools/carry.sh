@@ -20,22 +20,32 @@ sed -e 's/^t_star_end = .*/t_star_end = 2.0/' -e 's/^profile_every = .*/profile_
 # a device session too short to build them: tools/gpu-bench-prebuilt.sh runs the
 # solver, tools/gpu-carried-tests.sh the tests. `--gpu-binary NAME` puts them into
 # .carry/NAME instead of .carry/gpu-bin: an earlier commit's solver, checked out and built
-# so, for tools/gpu-quick-compare.sh to time beside this one.
+# so, for tools/gpu-quick-compare.sh to time beside this one. `--gpu-binary NAME COMMIT`
+# builds COMMIT in a worktree of its own (/tmp/capflow-NAME), tests included: a change
+# held back from main until a card has run it (docs/performance.md says which).
 if [[ "${1:-}" == --gpu-binary ]]; then
   target=.carry/${2:-gpu-bin}
+  source=.
+  if [[ -n "${3:-}" ]]; then
+    source=/tmp/capflow-$2
+    git worktree remove --force "$source" 2> /dev/null || rm -rf "$source"
+    git worktree prune
+    git worktree add --detach "$source" "$3" > /dev/null
+  fi
   export PATH=/usr/local/cuda/bin:$PATH
-  cmake -S . -B build/cuda-portable -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
-    -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
-  cmake --build build/cuda-portable > /dev/null
+  cmake -S "$source" -B "$source/build/cuda-portable" -G Ninja -DCAPFLOW_ENABLE_CUDA=ON \
+    -DCMAKE_CUDA_ARCHITECTURES=90 -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF \
+    -DCAPFLOW_ENABLE_TESTS=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
+  cmake --build "$source/build/cuda-portable" > /dev/null
   rm -rf "$target"
   mkdir -p "$target/tests"
-  cp build/cuda-portable/src/capflow "$target/"
-  # The test binaries (~25 MB) only for this commit's solver: the device tool carries 64 MiB.
-  [[ -z "${2:-}" ]] && find build/cuda-portable/tests -maxdepth 1 -type f -executable \
-    -name "test_*" -exec cp {} "$target/tests/" \;
+  cp "$source/build/cuda-portable/src/capflow" "$target/"
+  # The test binaries (~25 MB) only for this commit's solver or a held-back one: the
+  # device tool carries 64 MiB.
+  [[ -z "${2:-}" || -n "${3:-}" ]] && find "$source/build/cuda-portable/tests" -maxdepth 1 \
+    -type f -executable -name "test_*" -exec cp {} "$target/tests/" \;
   cp -L /usr/local/cuda/lib64/libcudart.so.13 /usr/lib/x86_64-linux-gnu/libfmt.so.9 "$target/"
-  git rev-parse HEAD > "$target/commit"
+  git -C "$source" rev-parse HEAD > "$target/commit"
   echo "carried the CUDA solver and tests: $(du -sh "$target" | cut -f1) in $target"
 fi
 # With --mpi-binary: a CUDA solver and test_parallel built with MPI (no HDF5) into
