@@ -7,21 +7,15 @@
 # in fp64 of both, the rest of its tests, then, with `run`, the Fig. 5 case to t* = 400 in
 # fp32, compared bitwise with the twentieth session's run. Everything goes to
 # $OUT/held-back.txt as it comes, with each bench's JSON in $OUT/bench-{held-back,head}.jsonl
-# (three files, so all come back).
+# (three files, so all come back). Shares tools/gpu-session.sh with the other device scripts.
 # Usage (repository root, GPU machine, .carry carried): tools/gpu-held-back.sh [run]
 set -uo pipefail
 cd "$(dirname "$0")/.." || exit 1
-out=${OUT:-out}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
-log=$out/held-back.txt
 held_back=${HELD_BACK:-.carry/gpu-bin-chain}
 head_bin=.carry/gpu-bin
-: > "$log"
-say() { echo "=== $* ($(date +%T))" | tee -a "$log"; }
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee -a "$log"
-echo "held back: $(cut -c1-7 "$held_back/commit"); head: $(cut -c1-7 "$head_bin/commit")" |
-  tee -a "$log"
+CAPFLOW_BIN=$held_back source tools/gpu-session.sh
+begin_log held-back
+echo "head: $(cut -c1-7 "$head_bin/commit") ($head_bin)" | tee -a "$log"
 work=$(mktemp -d)
 for prec in fp32 fp64; do
   sed "s/^precision = .*/precision = \"$prec\"/" inputs/paper/fig5_ca0.05_A2.toml \
@@ -47,7 +41,8 @@ tests() {
   for test in "$@"; do
     [[ -x "$held_back/tests/$test" ]] || continue
     say "held back: $test"
-    with_build "$held_back" timeout 120 "$held_back/tests/$test" --gtest_brief=1 > "$work/t.log" 2>&1
+    with_build "$held_back" timeout 120 "$held_back/tests/$test" --gtest_brief=1 \
+      > "$work/t.log" 2>&1
     echo "exit $?" >> "$log"
     grep -E '^\[  (PASSED|FAILED)  \]|Failure|error:' "$work/t.log" | head -30 | tee -a "$log"
   done
@@ -63,12 +58,6 @@ for test in "$held_back"/tests/test_*; do
 done
 if [[ "${1:-}" == run ]]; then
   say "held back: Fig. 5 to t* = 400, fp32"
-  sed -i "s/^t_star_end = .*/t_star_end = 400.0/" "$work/fig5_fp32.toml"
-  with_build "$held_back" "$held_back/capflow" run "$work/fig5_fp32.toml" --out "$work/run" \
-    > "$work/run.log" 2>&1
-  echo "exit $?" >> "$log"
-  grep -E "^done" "$work/run.log" | tee -a "$log"
-  /usr/bin/env python3 tools/compare_runs.py docs/data/h200-2026-12-20-twentieth/fig5-sparse-t400 \
-    "$work/run" --files timeseries.csv --tol 0 2>&1 | tail -2 | tee -a "$log"
+  OUT=$work CAPFLOW_BIN=$held_back tools/gpu-fig5-run.sh fp32 2>&1 | tee -a "$log"
 fi
 rm -rf "$work"
