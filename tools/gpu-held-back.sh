@@ -10,7 +10,8 @@
 # compared bitwise with the twentieth session's run. Everything goes to $OUT/held-back.txt
 # as it comes, with each bench's JSON in $OUT/bench-NAME.jsonl (NAME: the build's folder).
 # Shares tools/gpu-session.sh with the other device scripts.
-# Usage (repository root, GPU machine, .carry carried): tools/gpu-held-back.sh [run]
+# `quick` stops after the fp32 steps and those tests (for a device budget under ~350 s).
+# Usage (repository root, GPU machine, .carry carried): tools/gpu-held-back.sh [run|quick]
 set -uo pipefail
 cd "$(dirname "$0")/.." || exit 1
 default_held_back=
@@ -66,6 +67,7 @@ first_tests=(test_core test_ibm test_membrane)
 for dir in "${held_back[@]}"; do bench "$dir" fp32; done
 bench "$head_bin" fp32
 tests "${first_tests[@]}"
+[[ "${1:-}" == quick ]] && { rm -rf "$work"; exit 0; }
 for dir in "${held_back[@]}"; do bench "$dir" fp64; done
 bench "$head_bin" fp64
 for test in "$tested"/tests/test_*; do
