@@ -92,16 +92,23 @@ CapsuleStage<Real>::~CapsuleStage() = default;
 
 namespace {
 
-/// Queues the reduction of the nodes' summary: the spreading queued next reads its
-/// bound on the device, the prepare() after next its box on the host.
-void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
+/// Queues the reduction of the nodes' summary, node i's part being node_term(i): the
+/// spreading queued next reads its bound on the device, the prepare() after next its box
+/// on the host.
+template <class NodeTerm>
+void start_summary(PendingNodeSummary& summary, Index n, NodeTerm node_term)
 {
     const Vec3 empty_low{infinity, infinity, infinity}, empty_high{-infinity, -infinity, -infinity};
     summary.latest ^= 1;
-    summary.sums[summary.latest].start(
-        n, NodeSummary{0.0, empty_low, empty_high}, [=] CAPFLOW_LAMBDA(Index i) {
-            return NodeSummary{ibm::force_bound_term(f[i]), x[i], x[i]};
-        });
+    summary.sums[summary.latest].start(n, NodeSummary{0.0, empty_low, empty_high}, node_term);
+}
+
+/// The summary of the nodes x with forces f.
+void start_summary(PendingNodeSummary& summary, const Vec3* x, const Vec3* f, Index n)
+{
+    start_summary(summary, n, [=] CAPFLOW_LAMBDA(Index i) {
+        return NodeSummary{ibm::force_bound_term(f[i]), x[i], x[i]};
+    });
 }
 
 /// The same summary in both slots: where no step came before (setup, restart).
@@ -274,22 +281,33 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     }
     // The owner (the rank holding the capsule's centre) projects the volume and computes
     // the membrane forces; the others receive its nodes and forces.
-    const int owner_rank = m_slabs.n_ranks > 1 ? owner() : 0;
-    if (m_slabs.rank == owner_rank) {
-        if (m_scene.capsule->volume_projection) {
-            m_membrane.project_volume(x);
-            mark("volume projection");
+    const bool project = m_scene.capsule->volume_projection;
+    if (m_slabs.n_ranks == 1) {
+        // The node half of the forces is the term of the summary's reduction: one kernel
+        // in the chain for the projected positions, the forces and the summary.
+        const membrane::NodeForceGather gather =
+            m_membrane.start_forces(x, m_force.data(), project);
+        mark(project ? "volume sums + element forces" : "element forces");
+        start_summary(*m_summary, n, [=] CAPFLOW_LAMBDA(Index i) {
+            const membrane::NodeState node = gather(i);
+            return NodeSummary{ibm::force_bound_term(node.force), node.x, node.x};
+        });
+        mark("node forces + node summary");
+    } else {
+        const int owner_rank = owner();
+        if (m_slabs.rank == owner_rank) {
+            if (project) {
+                m_membrane.project_volume(x);
+                mark("volume projection");
+            }
+            m_membrane.compute_forces(x, m_force.data());
+            mark("membrane forces");
         }
-        m_membrane.compute_forces(x, m_force.data());
-        mark("membrane forces");
-    }
-    if (m_slabs.n_ranks > 1) {
         broadcast_from(owner_rank);
         mark("broadcast of nodes and forces");
+        start_summary(*m_summary, x, m_force.data(), n);
+        mark("node summary");
     }
-
-    start_summary(*m_summary, x, m_force.data(), n);
-    mark("node summary");
     m_spreading.spread(x, m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
                        fluid.force_field(), force_bound(*m_summary));
     mark("spreading");

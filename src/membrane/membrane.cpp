@@ -70,20 +70,19 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
     m_projection_sums = DeviceBuffer<ProjectionSums>(1);
 }
 
-void Membrane::project_volume(Vec3* x)
+void Membrane::start_projection_sums(const Vec3* x)
 {
     const int* tri = m_triangles.data();
     const int* t_offset = m_triangle_offset.data();
     const int* t_entries = m_triangle_entries.data();
     Vec3* gradient = m_volume_gradient.data();
-    // The gradient g_i = dV/dx_i, kept for the correction below, and the sums |dV/dx|^2
-    // and 6 V in the same pass over the nodes (the reduction calls its term once per
-    // node), left on the device (no host round trip). Each triangle's triple product
-    // x_a . (x_b x x_c) appears once per corner in sum_i x_i . (6 g_i), so 6 V = 2 sum_i
-    // x_i . g_i. Coordinates relative to node 0: V and its gradient do not depend on the
-    // origin (a node's one-ring is a closed loop), and near the origin the triple
-    // products lose no digits to the capsule's distance from the lattice's corner.
-    ProjectionSums* sums = m_projection_sums.data();
+    // The gradient g_i = dV/dx_i, kept for the correction, and the sums |dV/dx|^2 and 6 V
+    // in the same pass over the nodes (the reduction calls its term once per node), left
+    // on the device (no host round trip). Each triangle's triple product x_a . (x_b x x_c)
+    // appears once per corner in sum_i x_i . (6 g_i), so 6 V = 2 sum_i x_i . g_i.
+    // Coordinates relative to node 0: V and its gradient do not depend on the origin (a
+    // node's one-ring is a closed loop), and near the origin the triple products lose no
+    // digits to the capsule's distance from the lattice's corner.
     reduce_into(
         n_nodes(), ProjectionSums{0.0, 0.0},
         [=] CAPFLOW_LAMBDA(Index i) {
@@ -98,15 +97,21 @@ void Membrane::project_volume(Vec3* x)
             gradient[i] = g;
             return ProjectionSums{dot(g, g), 2.0 * dot(x[i] - origin, g)};
         },
-        sums);
+        m_projection_sums.data());
+}
+
+void Membrane::project_volume(Vec3* x)
+{
+    start_projection_sums(x);
+    const Vec3* gradient = m_volume_gradient.data();
+    const ProjectionSums* sums = m_projection_sums.data();
     const double v0 = m_reference_volume;
     for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
-        const double step = (v0 - sums->six_volume / 6.0) / sums->gradient_norm2;
-        x[i] += step * gradient[i];
+        x[i] = x[i] + projection_step(*sums, v0) * gradient[i];
     });
 }
 
-void Membrane::compute_forces(const Vec3* x, Vec3* force)
+void Membrane::queue_element_forces(const Vec3* x, bool projected)
 {
     const MembraneLaw law = m_parameters.law;
     const int* tri = m_triangles.data();
@@ -117,46 +122,74 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     const Hinge* hinges = m_hinges.data();
     const double* theta0 = m_theta0.data();
     Vec3* hinge_force = m_hinge_force.data();
+    const Vec3* gradient = m_volume_gradient.data();
+    const ProjectionSums* sums = m_projection_sums.data();
+    const double v0 = m_reference_volume;
     // The element forces of the triangles, then those of the hinges, in one launch: the
-    // two are independent, and the gather below needs both.
+    // two are independent, and the gather needs both.
     const Index n_tri = n_triangles();
     const Index n_elements = n_tri + (bending ? static_cast<Index>(m_hinges.size()) : 0);
     for_each<1, membrane_block>(n_elements, [=] CAPFLOW_LAMBDA(Index e) {
+        // A corner where the projection's node pass will put it: the same expression.
+        const double step = projected ? projection_step(*sums, v0) : 0.0;
+        const auto corner = [&](int i) {
+            return projected ? x[i] + step * gradient[i] : x[i];
+        };
         if (e < n_tri) {
             const int i0 = tri[3 * e], i1 = tri[3 * e + 1], i2 = tri[3 * e + 2];
-            element_forces(law, ref[e], x[i0], x[i1], x[i2], tri_force + 3 * e);
+            element_forces(law, ref[e], corner(i0), corner(i1), corner(i2), tri_force + 3 * e);
         } else {
             const Index h = e - n_tri;
             const Hinge g = hinges[h];
-            hinge_forces(kb, theta0[h], x[g.a], x[g.b], x[g.c], x[g.d], hinge_force + 4 * h);
+            hinge_forces(kb, theta0[h], corner(g.a), corner(g.b), corner(g.c), corner(g.d),
+                         hinge_force + 4 * h);
         }
     });
+}
 
-    // Volume constraint: F_i = -k_v (V - V0)/V0 dV/dx_i, dV/dx_i = (1/6) sum x_j x x_k
-    // over the triangles (i, j, k) around node i.
+NodeForceGather Membrane::node_gather(const Vec3* x, Vec3* force, Vec3* projected_x) const
+{
+    // Volume penalty: F_i = -k_v (V - V0)/V0 dV/dx_i, dV/dx_i = (1/6) sum x_j x x_k over
+    // the triangles (i, j, k) around node i (the gather adds it).
     const double pressure =
         m_parameters.volume_stiffness > 0.0
             ? -m_parameters.volume_stiffness * (volume(x) - m_reference_volume) / m_reference_volume
             : 0.0;
-    const int* t_offset = m_triangle_offset.data();
-    const int* t_entries = m_triangle_entries.data();
-    const int* h_offset = m_hinge_offset.data();
-    const int* h_entries = m_hinge_entries.data();
-    for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
-        Vec3 sum;
-        Vec3 volume_gradient;
-        for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
-            const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
-            sum += tri_force[3 * t + slot];
-            const Vec3& xj = x[tri[3 * t + (slot + 1) % 3]];
-            const Vec3& xk = x[tri[3 * t + (slot + 2) % 3]];
-            volume_gradient += cross(xj, xk);
-        }
-        if (bending)
-            for (int e = h_offset[i]; e < h_offset[i + 1]; ++e)
-                sum += hinge_force[4 * (h_entries[e] / 4) + h_entries[e] % 4];
-        force[i] = sum + (pressure / 6.0) * volume_gradient;
-    });
+    return NodeForceGather{m_triangles.data(),
+                           m_triangle_offset.data(),
+                           m_triangle_entries.data(),
+                           m_hinge_offset.data(),
+                           m_hinge_entries.data(),
+                           m_triangle_force.data(),
+                           m_hinge_force.data(),
+                           m_parameters.bending_modulus > 0.0,
+                           pressure,
+                           x,
+                           force,
+                           projected_x,
+                           m_volume_gradient.data(),
+                           m_projection_sums.data(),
+                           m_reference_volume};
+}
+
+NodeForceGather Membrane::start_forces(Vec3* x, Vec3* force, bool project)
+{
+    // The penalty's gather reads the neighbours' positions, which a pending projection
+    // would be moving in the same pass: with both, the projection is applied first.
+    const bool pending = project && !(m_parameters.volume_stiffness > 0.0);
+    if (project && !pending)
+        project_volume(x);
+    if (pending)
+        start_projection_sums(x);
+    queue_element_forces(x, pending);
+    return node_gather(x, force, pending ? x : nullptr);
+}
+
+void Membrane::compute_forces(const Vec3* x, Vec3* force)
+{
+    queue_element_forces(x, false);
+    const NodeForceGather gather = node_gather(x, force, nullptr);
+    for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) { gather(i); });
 }
 
 double Membrane::volume(const Vec3* x) const

@@ -1,6 +1,7 @@
 // The assembled membrane forces: minus the gradient of the total energy, and the
 // static pressure-radius relation of an inflated sphere.
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/core/launch.hpp"
 #include "capflow/membrane/membrane.hpp"
 
 #include <gtest/gtest.h>
@@ -136,6 +137,52 @@ TEST(VolumeProjection, ConvergesQuadraticallyWhereTheCapsuleSitsOnTheLattice)
     EXPECT_LT(e1, e0 * e0);
     EXPECT_LT(volume_error_after(m, x, 2), e1 * e1);
     EXPECT_LT(volume_error_after(m, x, 3), 1e-12);
+}
+
+/// Positions and forces after a volume projection and the force computation, either as
+/// project_volume then compute_forces, or folded (start_forces and its node half).
+std::pair<std::vector<Vec3>, std::vector<Vec3>>
+projected_forces(Membrane& m, const std::vector<Vec3>& x, bool folded)
+{
+    DeviceBuffer<Vec3> xd(x), fd(x.size());
+    if (folded) {
+        const NodeForceGather gather = m.start_forces(xd.data(), fd.data(), true);
+        for_each(m.n_nodes(), [=] CAPFLOW_LAMBDA(Index i) { gather(i); });
+    } else {
+        m.project_volume(xd.data());
+        m.compute_forces(xd.data(), fd.data());
+    }
+    return {xd.to_host(), fd.to_host()};
+}
+
+TEST(VolumeProjection, FoldedIntoTheForcesGivesTheSameNodesAndForcesBitwise)
+{
+    // The folded chain evaluates the same expressions in other kernels (the corners at
+    // x + d g in the element kernel, the positions in the node pass), so anything but
+    // bitwise equality means a different formula. With the volume penalty on too, the
+    // projection runs apart (the penalty's gather reads the neighbours' positions).
+    const TriangleMesh reference = icosphere(3, 8.0);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> noise(-0.3, 0.3);
+    std::vector<Vec3> x = reference.nodes;
+    for (Vec3& v : x)
+        v = 1.01 * v + Vec3{noise(rng), noise(rng), noise(rng)} + Vec3{40.5, 39.5, 300.25};
+    for (const double volume_stiffness : {0.0, 2.0}) {
+        Membrane m(reference,
+                   MembraneParameters{{LawKind::skalak, 0.01, 100.0}, 1e-3, volume_stiffness});
+        const auto [x_apart, f_apart] = projected_forces(m, x, false);
+        const auto [x_folded, f_folded] = projected_forces(m, x, true);
+        for (int i = 0; i < m.n_nodes(); ++i) {
+            ASSERT_EQ(x_folded[i].x, x_apart[i].x) << "node " << i << " k_v " << volume_stiffness;
+            ASSERT_EQ(x_folded[i].y, x_apart[i].y) << "node " << i;
+            ASSERT_EQ(x_folded[i].z, x_apart[i].z) << "node " << i;
+            ASSERT_EQ(f_folded[i].x, f_apart[i].x) << "node " << i << " k_v " << volume_stiffness;
+            ASSERT_EQ(f_folded[i].y, f_apart[i].y) << "node " << i;
+            ASSERT_EQ(f_folded[i].z, f_apart[i].z) << "node " << i;
+        }
+        // And the projection did move the nodes (the comparison is not of unprojected ones).
+        EXPECT_NE(x_folded[0].x, x[0].x);
+    }
 }
 
 TEST(MembraneForces, InflatedSphereFollowsLaplace)
