@@ -120,6 +120,13 @@ public:
     /// positions bitwise. With the volume penalty on as well (whose gather reads the
     /// neighbours' positions), the projection is applied here instead, in a pass of its own.
     NodeForceGather start_forces(Vec3* x, Vec3* force, bool project);
+    /// The two parts of start_forces (public: a CUDA extended lambda's enclosing function
+    /// cannot be private). Queues the reduction of the projection's sums at x into
+    /// m_projection_sums, keeping dV/dx_i in m_volume_gradient.
+    void start_projection_sums(const Vec3* x);
+    /// Queues the triangle and hinge element forces at x, each corner read at x_i + d dV/dx_i
+    /// where `projected` (the sums of start_projection_sums).
+    void queue_element_forces(const Vec3* x, bool projected);
     /// Restores the reference volume by one Newton step along the volume gradient:
     /// x_i += d dV/dx_i with d = (V0 - V) / sum |dV/dx_i|^2, which leaves a residual of
     /// second order in (V - V0) (below 1e-12 relative for the leaks of one step).
@@ -135,12 +142,6 @@ public:
     const std::vector<ReferenceElement>& reference_elements() const { return m_elements_host; }
 
 private:
-    /// Queues the reduction of the projection's sums at x into m_projection_sums, keeping
-    /// dV/dx_i in m_volume_gradient.
-    void start_projection_sums(const Vec3* x);
-    /// Queues the triangle and hinge element forces at x, each corner read at x_i + d dV/dx_i
-    /// where `projected` (the sums of start_projection_sums).
-    void queue_element_forces(const Vec3* x, bool projected);
     /// The node half at x, with the volume penalty's pressure evaluated here; moving
     /// projected_x (x's storage, or null: no pending projection).
     NodeForceGather node_gather(const Vec3* x, Vec3* force, Vec3* projected_x) const;
