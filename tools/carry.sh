@@ -3,6 +3,19 @@
 # the toml++ headers (header-only use) and METIS. The device tool carries .carry with the tree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# quietly COMMAND...: COMMAND with its output kept back, shown (the last 40 lines) only
+# where it fails: a build's compiler errors go to ninja's standard output.
+quietly() {
+  local output
+  output=$(mktemp)
+  if ! "$@" > "$output" 2>&1; then
+    tail -40 "$output" >&2
+    echo "carry.sh: failed: $*" >&2
+    rm -f "$output"
+    exit 1
+  fi
+  rm -f "$output"
+}
 mkdir -p .carry/include
 cp -r /usr/include/toml++ .carry/include/
 # METIS (Debian's 5.1.0, 32-bit idx_t): header and shared library; it needs only libc/libm.
@@ -33,10 +46,10 @@ if [[ "${1:-}" == --gpu-binary ]]; then
     git worktree add --detach "$source" "$3" > /dev/null
   fi
   export PATH=/usr/local/cuda/bin:$PATH
-  cmake -S "$source" -B "$source/build/cuda-portable" -G Ninja -DCAPFLOW_ENABLE_CUDA=ON \
+  quietly cmake -S "$source" -B "$source/build/cuda-portable" -G Ninja -DCAPFLOW_ENABLE_CUDA=ON \
     -DCMAKE_CUDA_ARCHITECTURES=90 -DCAPFLOW_ENABLE_MPI=OFF -DCAPFLOW_ENABLE_HDF5=OFF \
-    -DCAPFLOW_ENABLE_TESTS=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
-  cmake --build "$source/build/cuda-portable" > /dev/null
+    -DCAPFLOW_ENABLE_TESTS=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
+  quietly cmake --build "$source/build/cuda-portable"
   rm -rf "$target"
   mkdir -p "$target/tests"
   cp "$source/build/cuda-portable/src/capflow" "$target/"
@@ -53,10 +66,10 @@ fi
 # device's Open MPI 4.1 runs Debian's 4.1 build).
 if [[ "${1:-}" == --mpi-binary ]]; then
   export PATH=/usr/local/cuda/bin:$PATH
-  cmake -S . -B build/cuda-mpi -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
+  quietly cmake -S . -B build/cuda-mpi -G Ninja -DCAPFLOW_ENABLE_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
     -DCAPFLOW_ENABLE_MPI=ON -DCAPFLOW_ENABLE_HDF5=OFF -DCAPFLOW_ENABLE_TESTS=ON \
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON > /dev/null
-  cmake --build build/cuda-mpi --target capflow test_parallel > /dev/null
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
+  quietly cmake --build build/cuda-mpi --target capflow test_parallel
   rm -rf .carry/mpi-bin
   mkdir -p .carry/mpi-bin
   cp build/cuda-mpi/src/capflow build/cuda-mpi/tests/test_parallel .carry/mpi-bin/
