@@ -249,23 +249,14 @@ void CapsuleStage<Real>::couple(FluidSimulation<Real>& fluid)
     Vec3* x = m_x.data();
     Vec3 *k1 = m_k[0].data(), *k2 = m_k[1].data(), *k3 = m_k[2].data(), *k4 = m_k[3].data();
     if (m_slabs.n_ranks == 1) {
-        // The interpolation is complete on this rank: the last stage advances the nodes
-        // in its own pass (one kernel fewer in the chain).
-        if (m_rk4) {
-            // Stage j interpolates at x + c_j k_(j-1), computed in the interpolation itself.
-            interpolate(x, k1);
-            mark("interpolation 1");
-            interpolate(x, k2, k1, 0.5);
-            mark("interpolation 2");
-            interpolate(x, k3, k2, 0.5);
-            mark("interpolation 3");
-            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k4, n, k1, k2, k3,
-                                         m_layout);
-        } else {
-            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n, nullptr,
-                                         nullptr, nullptr, m_layout);
-        }
-        mark("last interpolation + advance");
+        // The interpolation is complete on this rank: each node's stages and its advance
+        // run in one pass (one kernel in the chain, not four).
+        if (m_rk4)
+            ibm::interpolate_rk4_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n,
+                                             m_layout);
+        else
+            ibm::interpolate_and_advance(m_delta, m_grid, m_velocity.data(), x, k1, n, m_layout);
+        mark("interpolations + advance");
     } else if (m_rk4) {
         // Each stage's velocity is summed over the ranks before the next uses it.
         interpolate(x, k1);

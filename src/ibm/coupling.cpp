@@ -74,20 +74,51 @@ void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* v
 
 template <class Real>
 void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
-                             Vec3* u, Index n_nodes, const Vec3* k1, const Vec3* k2, const Vec3* k3,
-                             CouplingLayout layout)
+                             Vec3* u, Index n_nodes, CouplingLayout layout)
 {
     // All lanes of a node read x[node] before their group's sum and lane 0 writes it
     // after: the position moves only once its whole stencil has been read.
     interpolate_each(
-        layout, kind, grid, velocity, n_nodes,
-        [=] CAPFLOW_LAMBDA(Index node) { return k1 ? x[node] + k3[node] : x[node]; },
+        layout, kind, grid, velocity, n_nodes, [=] CAPFLOW_LAMBDA(Index node) { return x[node]; },
         [=] CAPFLOW_LAMBDA(Index node, const Vec3& v) {
             u[node] = v;
-            if (k1)
-                x[node] += (1.0 / 6.0) * (k1[node] + 2.0 * k2[node] + 2.0 * k3[node] + v);
-            else
-                x[node] += v;
+            x[node] += v;
+        });
+}
+
+template <class Real>
+void interpolate_rk4_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
+                                 Vec3* x, Vec3* u, Index n_nodes, CouplingLayout layout)
+{
+    // The trial positions of interpolate_velocity's stages (x, x + k1/2, x + k2/2, x + k3)
+    // and interpolate_and_advance's update, in the same operations: the same bits.
+    if (layout == CouplingLayout::per_node) {
+        for_each(n_nodes, [=] CAPFLOW_LAMBDA(Index node) {
+            const Vec3 p = x[node];
+            const Vec3 k1 = velocity_at(kind, grid, velocity, p);
+            const Vec3 k2 = velocity_at(kind, grid, velocity, p + 0.5 * k1);
+            const Vec3 k3 = velocity_at(kind, grid, velocity, p + 0.5 * k2);
+            const Vec3 k4 = velocity_at(kind, grid, velocity, p + k3);
+            u[node] = k1;
+            x[node] += (1.0 / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        });
+        return;
+    }
+    // Every lane reads x[node] in each stage before lane 0 moves it: the stage's group sum
+    // (warp shuffles) orders the reads before the write.
+    for_each_group_sums<Vec3, 4>(
+        n_nodes,
+        [=] CAPFLOW_LAMBDA(Index node, int lane, int stage, const Vec3* k) {
+            Vec3 p = x[node];
+            if (stage == 1 || stage == 2)
+                p = p + 0.5 * k[stage - 1];
+            else if (stage == 3)
+                p = p + k[2];
+            return velocity_part(kind, grid, velocity, p, lane);
+        },
+        [=] CAPFLOW_LAMBDA(Index node, const Vec3* k) {
+            u[node] = k[0];
+            x[node] += (1.0 / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
         });
 }
 
@@ -121,8 +152,9 @@ void clear_slices(const LatticeGrid& grid, int z_first, int n_z, Real* field)
                                              const Vec3*, Vec3*, Index, const Vec3*, double,       \
                                              CouplingLayout);                                      \
     template void interpolate_and_advance<Real>(DeltaKind, const LatticeGrid&, const Real*, Vec3*, \
-                                                Vec3*, Index, const Vec3*, const Vec3*,            \
-                                                const Vec3*, CouplingLayout);                      \
+                                                Vec3*, Index, CouplingLayout);                     \
+    template void interpolate_rk4_and_advance<Real>(DeltaKind, const LatticeGrid&, const Real*,    \
+                                                    Vec3*, Vec3*, Index, CouplingLayout);          \
     template void clear_region<Real>(const LatticeGrid&, int, int, const SliceRect&, Real*);       \
     template void clear_slices<Real>(const LatticeGrid&, int, int, Real*);
 CAPFLOW_INSTANTIATE(float)

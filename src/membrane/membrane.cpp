@@ -8,6 +8,13 @@ namespace capflow::membrane {
 
 namespace {
 
+/// Threads a block for the per-element and per-node kernels of the membrane (GPU): a few
+/// thousand threads, each a latency-bound chain of fp64 arithmetic and gathers. In blocks
+/// of 64 they spread over four times the multiprocessors that blocks of 256 fill (5120
+/// triangles and 7680 hinges: 200 blocks for 132 multiprocessors, not 50), and each warp
+/// has more of a multiprocessor's issue slots.
+constexpr int membrane_block = 64;
+
 std::vector<int> flat_triangles(const TriangleMesh& mesh)
 {
     std::vector<int> flat;
@@ -93,7 +100,7 @@ void Membrane::project_volume(Vec3* x)
         },
         sums);
     const double v0 = m_reference_volume;
-    for_each(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
+    for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
         const double step = (v0 - sums->six_volume / 6.0) / sums->gradient_norm2;
         x[i] += step * gradient[i];
     });
@@ -114,7 +121,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     // two are independent, and the gather below needs both.
     const Index n_tri = n_triangles();
     const Index n_elements = n_tri + (bending ? static_cast<Index>(m_hinges.size()) : 0);
-    for_each(n_elements, [=] CAPFLOW_LAMBDA(Index e) {
+    for_each<1, membrane_block>(n_elements, [=] CAPFLOW_LAMBDA(Index e) {
         if (e < n_tri) {
             const int i0 = tri[3 * e], i1 = tri[3 * e + 1], i2 = tri[3 * e + 2];
             element_forces(law, ref[e], x[i0], x[i1], x[i2], tri_force + 3 * e);
@@ -135,7 +142,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     const int* t_entries = m_triangle_entries.data();
     const int* h_offset = m_hinge_offset.data();
     const int* h_entries = m_hinge_entries.data();
-    for_each(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
+    for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
         Vec3 sum;
         Vec3 volume_gradient;
         for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {

@@ -1,6 +1,7 @@
 // Spreading and interpolation: total force and torque conserved, linear fields
 // interpolated exactly, and the two operators adjoint (the coupling does no work).
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/core/launch.hpp"
 #include "capflow/ibm/coupling.hpp"
 #include "capflow/ibm/force_spreading.hpp"
 
@@ -204,14 +205,77 @@ TEST_P(Coupling, ThreadPerStencilCellGivesTheThreadPerNodeResults)
     interpolate_velocity(GetParam(), grid, field.data(), x.data(), u_cell.data(), n, k.data(), 0.5,
                          CouplingLayout::per_stencil_cell);
     near(u_node.to_host(), u_cell.to_host(), 2e-14);
-    // The advance moves each node by (k1 + 2 k2 + 2 k3 + k4) / 6 from where it was read.
+    // The advances move each node by its velocity from where it was read. RK4's update is
+    // a sum of four velocities weighted 1/6 .. 1/3 and each stage's position moves by half
+    // the last one's error (|k| <= 1 here): 4 x 2e-14 bounds both.
     DeviceBuffer<Vec3> x_node(nodes.x), x_cell(nodes.x);
     interpolate_and_advance(GetParam(), grid, field.data(), x_node.data(), u_node.data(), n,
-                            k.data(), k.data(), k.data(), CouplingLayout::per_node);
+                            CouplingLayout::per_node);
     interpolate_and_advance(GetParam(), grid, field.data(), x_cell.data(), u_cell.data(), n,
-                            k.data(), k.data(), k.data(), CouplingLayout::per_stencil_cell);
+                            CouplingLayout::per_stencil_cell);
     near(u_node.to_host(), u_cell.to_host(), 2e-14);
     near(x_node.to_host(), x_cell.to_host(), 2e-14);
+    x_node.copy_from_host(nodes.x);
+    x_cell.copy_from_host(nodes.x);
+    interpolate_rk4_and_advance(GetParam(), grid, field.data(), x_node.data(), u_node.data(), n,
+                                CouplingLayout::per_node);
+    interpolate_rk4_and_advance(GetParam(), grid, field.data(), x_cell.data(), u_cell.data(), n,
+                                CouplingLayout::per_stencil_cell);
+    near(u_node.to_host(), u_cell.to_host(), 2e-14);
+    near(x_node.to_host(), x_cell.to_host(), 8e-14);
+}
+
+/// x moved by one RK4 step in the fixed field, and u = k1, the way the solver did it
+/// before the one-pass kernel: four interpolations in a row, then the update.
+void staged_rk4(DeltaKind kind, const DeviceBuffer<double>& field, std::vector<Vec3>& x,
+                std::vector<Vec3>& u, CouplingLayout layout)
+{
+    const auto n = static_cast<Index>(x.size());
+    DeviceBuffer<Vec3> xs(x), k1(x.size()), k2(x.size()), k3(x.size()), k4(x.size());
+    interpolate_velocity(kind, grid, field.data(), xs.data(), k1.data(), n, nullptr, 0.0, layout);
+    interpolate_velocity(kind, grid, field.data(), xs.data(), k2.data(), n, k1.data(), 0.5, layout);
+    interpolate_velocity(kind, grid, field.data(), xs.data(), k3.data(), n, k2.data(), 0.5, layout);
+    interpolate_velocity(kind, grid, field.data(), xs.data(), k4.data(), n, k3.data(), 1.0, layout);
+    // On the device, as the solver's update was (the compiler's fused multiply-adds).
+    Vec3 *p = xs.data(), *a = k1.data(), *b = k2.data(), *c = k3.data(), *d = k4.data();
+    for_each(n, [=] CAPFLOW_LAMBDA(Index i) {
+        p[i] += (1.0 / 6.0) * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]);
+    });
+    x = xs.to_host();
+    u = k1.to_host();
+}
+
+TEST_P(Coupling, OnePassRungeKuttaStepIsTheFourStagesBitwise)
+{
+    // The one-pass kernel only changes when each stage runs, not what it adds: the same
+    // positions, velocities and update, so the same bits in both layouts. A field of
+    // |u| up to 0.3 moves the trial positions across cell boundaries, where a stage taken
+    // from the wrong k would pick other cells and weights.
+    const Nodes nodes = nodes_to_the_edges();
+    std::vector<double> u(3 * n_cells);
+    for (Index c = 0; c < n_cells; ++c) {
+        const double s = static_cast<double>(c);
+        u[c] = 0.3 * std::sin(0.37 * s);
+        u[n_cells + c] = 0.3 * std::cos(0.23 * s);
+        u[2 * n_cells + c] = 0.3 * std::sin(0.11 * s + 1.0);
+    }
+    const DeviceBuffer<double> field(u);
+    for (const CouplingLayout layout :
+         {CouplingLayout::per_node, CouplingLayout::per_stencil_cell}) {
+        std::vector<Vec3> x_staged = nodes.x, u_staged;
+        staged_rk4(GetParam(), field, x_staged, u_staged, layout);
+        DeviceBuffer<Vec3> x(nodes.x), u_node(nodes.x.size());
+        interpolate_rk4_and_advance(GetParam(), grid, field.data(), x.data(), u_node.data(),
+                                    static_cast<Index>(nodes.x.size()), layout);
+        const std::vector<Vec3> x_one = x.to_host(), u_one = u_node.to_host();
+        for (std::size_t i = 0; i < x_one.size(); ++i) {
+            ASSERT_EQ(x_one[i].x, x_staged[i].x) << to_string(layout) << ", node " << i;
+            ASSERT_EQ(x_one[i].y, x_staged[i].y) << to_string(layout) << ", node " << i;
+            ASSERT_EQ(x_one[i].z, x_staged[i].z) << to_string(layout) << ", node " << i;
+            ASSERT_EQ(u_one[i].x, u_staged[i].x) << to_string(layout) << ", node " << i;
+        }
+        EXPECT_GT(norm(x_one[0] - nodes.x[0]), 0.01) << "the field moves the nodes";
+    }
 }
 
 TEST(CouplingSlices, SpreadingThroughThePeriodicEndClearsTheSlicesOfTheLastSpread)

@@ -87,17 +87,59 @@ __global__ void __launch_bounds__(block_size)
         out[segment] = sum;
 }
 
-/// Sums n partial sums in one block, in a fixed order, into *result.
+/// T read from global memory at the L2 cache, past this multiprocessor's L1: partial sums
+/// that other blocks of the same kernel wrote.
 template <class T>
+__device__ T load_from_l2(const T* p)
+{
+    static_assert(sizeof(T) % sizeof(unsigned) == 0, "load_from_l2 moves 32-bit words");
+    constexpr int n_words = static_cast<int>(sizeof(T) / sizeof(unsigned));
+    const auto* words = reinterpret_cast<const unsigned*>(p);
+    unsigned loaded[n_words];
+    for (int w = 0; w < n_words; ++w)
+        loaded[w] = __ldcg(words + w);
+    T v;
+    __builtin_memcpy(&v, loaded, sizeof(T));
+    return v;
+}
+
+/// reduce_kernel and sum_partials_kernel in one launch: each block writes its partial sum,
+/// and the block that finishes last (counted in *finished) adds the partials in
+/// sum_partials_kernel's order, so the result is theirs bitwise. It writes *result, and
+/// *mirror where given (mapped host memory: the host reads it after the kernel, with no
+/// copy queued behind it), and leaves *finished at zero for the next reduction in the
+/// stream. One kernel fewer in a chain of dependent small ones.
+template <class T, class F>
 __global__ void __launch_bounds__(block_size)
-    sum_partials_kernel(Index n, T identity, const T* partial, T* result)
+    reduce_once_kernel(Index n, T identity, F f, T* partial, unsigned* finished, T* result,
+                       T* mirror)
 {
     T sum = identity;
-    for (Index i = threadIdx.x; i < n; i += block_size)
-        sum = sum + partial[i];
+    for (Index i = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x; i < n;
+         i += static_cast<Index>(gridDim.x) * block_size)
+        sum = sum + f(i);
     sum = block_sum(sum);
-    if (threadIdx.x == 0)
-        *result = sum;
+    __shared__ bool last;
+    if (threadIdx.x == 0) {
+        partial[blockIdx.x] = sum;
+        // The partial reaches the L2 before the count says so.
+        __threadfence();
+        last = atomicAdd(finished, 1u) == gridDim.x - 1;
+    }
+    __syncthreads();
+    if (!last)
+        return;
+    __threadfence();
+    T total = identity;
+    for (Index i = threadIdx.x; i < static_cast<Index>(gridDim.x); i += block_size)
+        total = total + load_from_l2(partial + i);
+    total = block_sum(total);
+    if (threadIdx.x == 0) {
+        *result = total;
+        if (mirror)
+            *mirror = total;
+        *finished = 0;
+    }
 }
 
 /// Device memory for the partial sums of reductions, grown on demand and kept: a
@@ -112,6 +154,17 @@ T* reduction_scratch(Index n)
     if (buffer.size() < static_cast<std::size_t>(n))
         buffer = DeviceBuffer<T>(static_cast<std::size_t>(n));
     return buffer.data();
+}
+
+/// The count of finished blocks of reduce_once_kernel in the current stream (zero between
+/// reductions; one per stream, as the scratch).
+inline unsigned* reduction_counter()
+{
+    static DeviceBuffer<unsigned> counters[max_stream_slots];
+    DeviceBuffer<unsigned>& counter = counters[current_stream_slot()];
+    if (counter.size() == 0)
+        counter = DeviceBuffer<unsigned>(std::vector<unsigned>{0u});
+    return counter.data();
 }
 
 /// n values of a device array to the host.
@@ -138,8 +191,23 @@ __device__ T shuffle_down(T v, int offset)
     return v;
 }
 
-template <class T, class F, class Done>
-__global__ void __launch_bounds__(block_size) group_sum_kernel(Index n_groups, F f, Done done)
+/// v as lane 0 of the warp holds it, in every lane (all 32 take part).
+template <class T>
+__device__ T shuffle_from_lane0(T v)
+{
+    static_assert(sizeof(T) % sizeof(int) == 0, "shuffle_from_lane0 moves 32-bit words");
+    constexpr int n_words = static_cast<int>(sizeof(T) / sizeof(int));
+    int words[n_words];
+    __builtin_memcpy(words, &v, sizeof(T));
+    for (int w = 0; w < n_words; ++w)
+        words[w] = __shfl_sync(0xffffffffu, words[w], 0);
+    __builtin_memcpy(&v, words, sizeof(T));
+    return v;
+}
+
+template <class T, int stages, class Part, class Done>
+__global__ void __launch_bounds__(block_size)
+    group_sums_kernel(Index n_groups, Part part, Done done)
 {
     static_assert(block_size % group_lanes == 0, "a group is a whole warp of a block");
     const Index thread = static_cast<Index>(blockIdx.x) * block_size + threadIdx.x;
@@ -148,14 +216,59 @@ __global__ void __launch_bounds__(block_size) group_sum_kernel(Index n_groups, F
     if (group >= n_groups)
         return;
     const int lane = static_cast<int>(threadIdx.x % group_lanes);
-    T sum = f(group, lane);
-    for (int offset = group_lanes / 2; offset > 0; offset /= 2)
-        sum = sum + shuffle_down(sum, offset);
+    T sums[stages];
+#pragma unroll
+    for (int s = 0; s < stages; ++s) {
+        T sum = part(group, lane, s, static_cast<const T*>(sums));
+        for (int offset = group_lanes / 2; offset > 0; offset /= 2)
+            sum = sum + shuffle_down(sum, offset);
+        // The next stage's parts, in every lane, may read this sum: lane 0's.
+        sums[s] = s + 1 < stages ? shuffle_from_lane0(sum) : sum;
+    }
     if (lane == 0)
-        done(group, sum);
+        done(group, static_cast<const T*>(sums));
 }
 
+/// for_each_group_sum's f and done as a one-stage chain of group sums.
+template <class F>
+struct OneStagePart {
+    F f;
+    template <class T>
+    __device__ auto operator()(Index group, int lane, int, const T*) const
+    {
+        return f(group, lane);
+    }
+};
+template <class Done>
+struct OneStageDone {
+    Done done;
+    template <class T>
+    __device__ void operator()(Index group, const T* sums) const
+    {
+        done(group, sums[0]);
+    }
+};
+
 } // namespace detail
+
+/// For each group g < n_groups, `stages` group sums in a row, each in the order of
+/// for_each_group_sum: sums[s] = the sum over the lanes of part(g, lane, s, sums), where a
+/// lane's part of stage s may read sums[0 .. s-1]; then done(g, sums). A chain of
+/// dependent sums of one group (the stages of a Runge-Kutta step at one node) in one
+/// launch: each stage waits only for its own warp, not for a kernel of all the groups.
+template <class T, int stages, class Part, class Done>
+void for_each_group_sums(Index n_groups, Part part, Done done)
+{
+    static_assert(stages >= 1, "a chain of at least one group sum");
+    if (n_groups <= 0)
+        return;
+    const Index n_threads = n_groups * group_lanes;
+    const auto n_blocks =
+        static_cast<unsigned>((n_threads + detail::block_size - 1) / detail::block_size);
+    detail::group_sums_kernel<T, stages>
+        <<<n_blocks, detail::block_size, 0, detail::current_stream()>>>(n_groups, part, done);
+    CAPFLOW_CHECK_LAUNCH();
+}
 
 /// For each group g < n_groups: the sum of f(g, lane) over its group_lanes lanes, in a
 /// fixed tree order (lane l adds lane l + 16, then l + 8, ..., the CPU backend the same),
@@ -164,14 +277,8 @@ __global__ void __launch_bounds__(block_size) group_sum_kernel(Index n_groups, F
 template <class T, class F, class Done>
 void for_each_group_sum(Index n_groups, F f, Done done)
 {
-    if (n_groups <= 0)
-        return;
-    const Index n_threads = n_groups * group_lanes;
-    const auto n_blocks =
-        static_cast<unsigned>((n_threads + detail::block_size - 1) / detail::block_size);
-    detail::group_sum_kernel<T>
-        <<<n_blocks, detail::block_size, 0, detail::current_stream()>>>(n_groups, f, done);
-    CAPFLOW_CHECK_LAUNCH();
+    for_each_group_sums<T, 1>(n_groups, detail::OneStagePart<F>{f},
+                              detail::OneStageDone<Done>{done});
 }
 
 /// One sum per segment, f(segment, i) for i < segment_length, in an order that depends
@@ -218,8 +325,9 @@ T reduce(Index n, T identity, F f)
     return sum;
 }
 
-/// A reduction the host collects later: start() queues it, and the copy of its result
-/// into pinned host memory, behind the work already queued; value() waits for both.
+/// A reduction the host collects later: start() queues it behind the work already queued;
+/// its last block writes the result into mapped host memory as well as onto the device;
+/// value() waits for it.
 /// Work the host queues in between keeps the device busy while the host waits, so a
 /// per-step reduction whose result is needed only at the next step costs no idle gap.
 template <class T>
@@ -228,7 +336,12 @@ public:
     PendingSum()
     {
         m_device = reduction_result();
-        CAPFLOW_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&m_host), sizeof(T)));
+        // Mapped: the reduction's last block writes the sum here itself, so no copy
+        // waits in the stream behind it.
+        CAPFLOW_CUDA_CHECK(
+            cudaHostAlloc(reinterpret_cast<void**>(&m_host), sizeof(T), cudaHostAllocMapped));
+        CAPFLOW_CUDA_CHECK(
+            cudaHostGetDevicePointer(reinterpret_cast<void**>(&m_host_on_device), m_host, 0));
         CAPFLOW_CUDA_CHECK(cudaEventCreateWithFlags(&m_done, cudaEventDisableTiming));
     }
     ~PendingSum()
@@ -260,13 +373,15 @@ private:
     }
     T* m_device = nullptr;
     T* m_host = nullptr;
+    T* m_host_on_device = nullptr; ///< m_host as kernels address it
     cudaEvent_t m_done{};
 };
 
 /// The sum of reduce(n, identity, f) written to *result, a backend scalar, without a
-/// return to the host: kernels that read it next stay queued behind it.
+/// return to the host: kernels that read it next stay queued behind it. One launch (the
+/// last block adds the partials); *mirror, where given, gets the sum too.
 template <class T, class F>
-void reduce_into(Index n, T identity, F f, T* result)
+void reduce_into(Index n, T identity, F f, T* result, T* mirror = nullptr)
 {
     Index n_blocks = (n + detail::block_size - 1) / detail::block_size;
     if (n_blocks > detail::max_reduce_blocks)
@@ -274,11 +389,9 @@ void reduce_into(Index n, T identity, F f, T* result)
     if (n_blocks < 1)
         n_blocks = 1;
     T* partial = detail::reduction_scratch<T>(n_blocks);
-    detail::reduce_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
-                            detail::current_stream()>>>(n, identity, f, partial);
-    CAPFLOW_CHECK_LAUNCH();
-    detail::sum_partials_kernel<<<1, detail::block_size, 0, detail::current_stream()>>>(
-        n_blocks, identity, partial, result);
+    detail::reduce_once_kernel<<<static_cast<unsigned>(n_blocks), detail::block_size, 0,
+                                 detail::current_stream()>>>(
+        n, identity, f, partial, detail::reduction_counter(), result, mirror);
     CAPFLOW_CHECK_LAUNCH();
 }
 
@@ -286,9 +399,7 @@ template <class T>
 template <class F>
 void PendingSum<T>::start(Index n, T identity, F f)
 {
-    reduce_into(n, identity, f, m_device);
-    CAPFLOW_CUDA_CHECK(cudaMemcpyAsync(m_host, m_device, sizeof(T), cudaMemcpyDeviceToHost,
-                                       detail::current_stream()));
+    reduce_into(n, identity, f, m_device, m_host_on_device);
     CAPFLOW_CUDA_CHECK(cudaEventRecord(m_done, detail::current_stream()));
 }
 
@@ -302,20 +413,33 @@ void for_each(Index n, F f)
         f(i);
 }
 
-template <class T, class F, class Done>
-void for_each_group_sum(Index n_groups, F f, Done done)
+template <class T, int stages, class Part, class Done>
+void for_each_group_sums(Index n_groups, Part part, Done done)
 {
+    static_assert(stages >= 1, "a chain of at least one group sum");
     // The GPU's shuffle tree, lane by lane: the same sums bitwise.
 #pragma omp parallel for schedule(static)
     for (Index g = 0; g < n_groups; ++g) {
-        T lanes[group_lanes];
-        for (int lane = 0; lane < group_lanes; ++lane)
-            lanes[lane] = f(g, lane);
-        for (int offset = group_lanes / 2; offset > 0; offset /= 2)
-            for (int lane = 0; lane < offset; ++lane)
-                lanes[lane] = lanes[lane] + lanes[lane + offset];
-        done(g, lanes[0]);
+        T sums[stages];
+        for (int s = 0; s < stages; ++s) {
+            T lanes[group_lanes];
+            for (int lane = 0; lane < group_lanes; ++lane)
+                lanes[lane] = part(g, lane, s, static_cast<const T*>(sums));
+            for (int offset = group_lanes / 2; offset > 0; offset /= 2)
+                for (int lane = 0; lane < offset; ++lane)
+                    lanes[lane] = lanes[lane] + lanes[lane + offset];
+            sums[s] = lanes[0];
+        }
+        done(g, static_cast<const T*>(sums));
     }
+}
+
+template <class T, class F, class Done>
+void for_each_group_sum(Index n_groups, F f, Done done)
+{
+    for_each_group_sums<T, 1>(
+        n_groups, [&](Index g, int lane, int, const T*) { return f(g, lane); },
+        [&](Index g, const T* sums) { done(g, sums[0]); });
 }
 
 template <class T, class F>

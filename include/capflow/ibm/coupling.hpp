@@ -53,15 +53,24 @@ void interpolate_velocity(DeltaKind kind, const LatticeGrid& grid, const Real* v
                           const Vec3* x, Vec3* u, Index n_nodes, const Vec3* k = nullptr,
                           double s = 0.0, CouplingLayout layout = default_coupling_layout);
 
-/// The last stage of the node advance in the same pass, for a velocity field that is
-/// the whole interpolation (one rank): u = the velocity at x + k3 and x += (k1 + 2 k2 +
-/// 2 k3 + u)/6 (RK4), or, with k1 null, u = the velocity at x and x += u (Euler). Each
-/// node reads and moves only its own position, so nothing waits for the other nodes.
+/// The explicit Euler advance of the nodes in the same pass, for a velocity field that is
+/// the whole interpolation (one rank): u = the velocity at x, and x += u. Each node reads
+/// and moves only its own position, so nothing waits for the other nodes.
 template <class Real>
 void interpolate_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity, Vec3* x,
-                             Vec3* u, Index n_nodes, const Vec3* k1 = nullptr,
-                             const Vec3* k2 = nullptr, const Vec3* k3 = nullptr,
+                             Vec3* u, Index n_nodes,
                              CouplingLayout layout = default_coupling_layout);
+
+/// A whole RK4 step of the nodes in a velocity field that is the whole interpolation (one
+/// rank) and stays fixed over the step, in one pass: u = k1 = the velocity at x, k2 at
+/// x + k1/2, k3 at x + k2/2, k4 at x + k3 (as interpolate_velocity's stages), and x +=
+/// (k1 + 2 k2 + 2 k3 + k4)/6, the same bits as four interpolate_velocity calls and that
+/// update. Each node's stages wait only for that node's own sums, so one kernel does what
+/// four in a row did.
+template <class Real>
+void interpolate_rk4_and_advance(DeltaKind kind, const LatticeGrid& grid, const Real* velocity,
+                                 Vec3* x, Vec3* u, Index n_nodes,
+                                 CouplingLayout layout = default_coupling_layout);
 
 /// Zeroes the three components of the field in the cells of `rect` in the global slices
 /// z_first .. z_first + n_z - 1 (modulo nz) that this rank holds.
