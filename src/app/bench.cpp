@@ -11,6 +11,7 @@
 #include <fmt/ostream.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <vector>
@@ -139,13 +140,15 @@ CellLayout scene_cell_layout(const BenchOptions& o, const io::Scene& scene)
                                     "sparse (one run each)");
 }
 
-/// Median seconds per call of `work` over o.repeats repeats of o.steps calls.
-template <class Work>
-double median_per_step(const BenchOptions& o, Work work)
+/// Median seconds per call of `work` over o.repeats repeats of o.steps calls, each repeat
+/// after `reset` (untimed).
+template <class Work, class Reset>
+double median_per_step(const BenchOptions& o, Work work, Reset reset)
 {
     Stopwatch watch;
     std::vector<double> per_step;
     for (int r = 0; r < o.repeats; ++r) {
+        reset();
         watch.start();
         for (int s = 0; s < o.steps; ++s)
             work();
@@ -153,6 +156,12 @@ double median_per_step(const BenchOptions& o, Work work)
     }
     std::sort(per_step.begin(), per_step.end());
     return per_step[per_step.size() / 2];
+}
+
+template <class Work>
+double median_per_step(const BenchOptions& o, Work work)
+{
+    return median_per_step(o, work, [] {});
 }
 
 /// A chain's stages and the median of each one's time [s], in the order they run.
@@ -209,26 +218,45 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
         step_again = slowest(median_per_step(o, [&] { sim.advance(); }));
     }
+    // The capsule as the flow left it. The stages timed alone advance it in a frozen flow,
+    // where it drifts from any state the coupled flow gives it and, over thousands of
+    // steps, can blow up (fp64, Fig. 5: after 1,100 to 2,200); each such timing starts from here.
+    std::vector<Vec3> flow_positions, flow_forces;
+    if (sim.capsule()) {
+        flow_positions = sim.capsule()->positions();
+        flow_forces = sim.capsule()->forces();
+    }
+    const auto restore_capsule = [&] {
+        if (sim.capsule())
+            sim.capsule()->restore(flow_positions, flow_forces, sim.fluid());
+    };
     // The chain's stages alone and beside the fluid.
     std::vector<std::pair<std::string, StageTimes>> chains;
     if (sim.capsule()) {
         chains.emplace_back("alone",
                             chain_stages(o, sim, [&] { sim.capsule()->advance(sim.fluid()); }));
+        restore_capsule();
         chains.emplace_back("beside", chain_stages(o, sim, [&] { sim.advance(); }));
     }
     // The same step with the coupling queued before the fluid, not beside it.
     const double sequential =
         sim.capsule() ? slowest(median_per_step(o, [&] { sim.advance_in_sequence(); })) : step;
     const double fluid = slowest(median_per_step(o, [&] { sim.fluid().advance(); }));
+    const auto capsule_alone = [&] {
+        sim.capsule()->advance(sim.fluid());
+    };
     const double capsule =
-        sim.capsule() ? slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }))
-                      : 0.0;
+        sim.capsule() ? slowest(median_per_step(o, capsule_alone, restore_capsule)) : 0.0;
     double capsule_in[2] = {capsule, capsule};
     if (sim.capsule()) {
         sim.capsule()->set_coupling_layout(other);
-        capsule_in[slot(other)] =
-            slowest(median_per_step(o, [&] { sim.capsule()->advance(sim.fluid()); }));
+        capsule_in[slot(other)] = slowest(median_per_step(o, capsule_alone, restore_capsule));
         sim.capsule()->set_coupling_layout(ibm::default_coupling_layout);
+        // A timing of nodes that blew up is no timing of the chain.
+        if (!std::isfinite(sim.capsule()->largest_value()))
+            throw Error(fmt::format("bench: the capsule's nodes or forces became non-finite "
+                                    "while timed in a frozen flow; lower --steps (now {})",
+                                    o.steps));
     }
     const double halo = slowest(median_per_step(o, [&] { sim.fluid().exchange_halo(); }));
     const double mlups = 1e-6 * static_cast<double>(sim.fluid().n_fluid_cells()) / step;

@@ -45,11 +45,21 @@ membrane::MembraneParameters parameters_of(const io::CapsuleScene& c, const io::
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-/// The slices [first, first + count) that hold every node z of s, padded by `pad` cells.
-void padded_slices(const NodeSummary& s, double pad, int& first, int& count)
+/// The slices [first, first + count) that hold every node z of s, padded by `pad` cells;
+/// all nz where the box is not finite (a blown-up node, which the run's watch reports;
+/// a size cast from NaN would ask the spreading for exabytes) or spans the channel.
+void padded_slices(const NodeSummary& s, double pad, int nz, int& first, int& count)
 {
-    first = static_cast<int>(std::floor(s.low.z - pad));
-    count = static_cast<int>(std::ceil(s.high.z + pad)) - first + 1;
+    first = 0;
+    count = nz;
+    const double low = std::floor(s.low.z - pad), high = std::ceil(s.high.z + pad);
+    // Node z is unwrapped (it grows with the distance travelled), so bound it before the
+    // casts to int as well.
+    constexpr double int_safe = 1e9;
+    if (!(std::abs(low) < int_safe && std::abs(high) < int_safe) || high - low + 1 > nz)
+        return;
+    first = static_cast<int>(low);
+    count = static_cast<int>(high) - first + 1;
 }
 
 /// The cells [low - pad, high + pad] of one direction of the cross-section, within the
@@ -197,6 +207,9 @@ int CapsuleStage<Real>::owner() const
     // for it), so choosing the owner costs no reduction and no wait of its own.
     const NodeSummary box = summary_before_latest(*m_summary);
     const double centre_z = 0.5 * (box.low.z + box.high.z);
+    // Blown-up nodes (the watch reports them at the next sample): rank 0 holds them.
+    if (!(std::abs(centre_z) < 1e15))
+        return m_slabs.owner_of(0);
     return m_slabs.owner_of(static_cast<long>(std::floor(centre_z + 0.5)));
 }
 
@@ -228,7 +241,7 @@ void CapsuleStage<Real>::prepare(FluidSimulation<Real>& fluid)
     // interpolation, the clearing and the spreading.
     const NodeSummary reach = summary_before_latest(*m_summary);
     const double pad = ibm::delta_half_width(m_delta) + 1.0;
-    padded_slices(reach, pad, m_reach_first, m_reach_count);
+    padded_slices(reach, pad, m_channel.nz, m_reach_first, m_reach_count);
     m_reach_rect = padded_rect(reach, pad, m_channel);
     fluid.set_forced_slices(m_reach_first, m_reach_count);
 }
@@ -310,7 +323,8 @@ void CapsuleStage<Real>::restore(const std::vector<Vec3>& positions,
     // The range of the restored nodes, for this spreading and the next advance().
     start_both_summaries(*m_summary, m_x.data(), m_force.data(), n);
     const NodeSummary reach = summary_before_latest(*m_summary);
-    padded_slices(reach, ibm::delta_half_width(m_delta), m_reach_first, m_reach_count);
+    padded_slices(reach, ibm::delta_half_width(m_delta), m_channel.nz, m_reach_first,
+                  m_reach_count);
     m_reach_rect = padded_rect(reach, ibm::delta_half_width(m_delta), m_channel);
     m_spreading.spread(m_x.data(), m_force.data(), n, m_reach_first, m_reach_count, m_reach_rect,
                        field, force_bound(*m_summary));
