@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace capflow::app {
@@ -33,14 +34,16 @@ t_star_end = 1.0
                            "blown_up.toml");
 }
 
-/// The scene's capsule with node 0's z set to `z`, restored and stepped twice (the reach
-/// of a step comes from the nodes of two steps before).
-double largest_value_after_blow_up(double z)
+/// The blow-up watch's value (CapsuleStage::largest_value) of the scene's capsule, with
+/// node 0's z set to `z` where given, restored and stepped three times (a step's reach
+/// comes from the nodes of two steps before, so the last step's reach holds the node).
+double watch_value_after(std::optional<double> z)
 {
     Simulation<double> sim(small_capsule_scene(), parallel::Communicator::self());
     sim.advance();
     std::vector<Vec3> x = sim.capsule()->positions();
-    x[0].z = z;
+    if (z)
+        x[0].z = *z;
     sim.capsule()->restore(x, sim.capsule()->forces(), sim.fluid());
     for (int s = 0; s < 3; ++s)
         sim.advance();
@@ -49,19 +52,21 @@ double largest_value_after_blow_up(double z)
 
 TEST(BlownUpReach, ANodeFarOutsideTheLatticeGivesTheWholeChannelNotANegativeSize)
 {
-    double largest = 0.0;
-    EXPECT_NO_THROW(largest = largest_value_after_blow_up(-1e12));
-    // The watch's value: the far node's force grows with its stretch (1e12 cells) or
-    // overflows; a healthy capsule's is below 1e3 (coordinates of tens of cells, lattice
-    // forces far below 1).
-    EXPECT_FALSE(largest < 1e6);
+    double blown_up = 0.0;
+    EXPECT_NO_THROW(blown_up = watch_value_after(-1e12));
+    // The watch sums |x - axis| and |F| over the nodes: ~830 for this healthy capsule
+    // (162 nodes a few cells from the axis, forces far below 1). The far node's Skalak
+    // force at a stretch of 1e12 is astronomically larger (or overflows); a factor of 1e3
+    // is beyond any deformation a stable step makes.
+    const double healthy = watch_value_after(std::nullopt);
+    ASSERT_TRUE(std::isfinite(healthy));
+    EXPECT_FALSE(blown_up < 1e3 * healthy);
 }
 
 TEST(BlownUpReach, ANaNNodeReachesTheWatchAsANonFiniteValue)
 {
     double largest = 0.0;
-    EXPECT_NO_THROW(largest =
-                        largest_value_after_blow_up(std::numeric_limits<double>::quiet_NaN()));
+    EXPECT_NO_THROW(largest = watch_value_after(std::numeric_limits<double>::quiet_NaN()));
     EXPECT_FALSE(std::isfinite(largest));
 }
 

@@ -55,7 +55,8 @@ public:
     CapsuleSample sample() const;
     /// Nodes outside the channel (a capsule pushed through the wall): must stay 0.
     long nodes_outside() const;
-    /// Largest |x| of any node coordinate or force (NaN if any is NaN): blow-up watch.
+    /// The sum of |x - axis| and |F| over the nodes, not finite where any node's
+    /// coordinate or force is not: the blow-up watch.
     double largest_value() const;
     /// Stencil cells of the spreading that fell outside the slices this step could reach,
     /// summed over all spreads and ranks: nodes that moved more than a cell in a step
