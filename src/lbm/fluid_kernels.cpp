@@ -166,14 +166,14 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
     const Index n = lattice.n_stored(), per_slice = lattice.stored_per_slice();
     const Index nx = lattice.shape().nx;
     // The slice node of each stored cell of a slice (the sparse storage), or none (the box).
-    const std::uint32_t* nodes =
+    const StoredNode* nodes =
         lattice.storage() == PopulationStorage::sparse ? lattice.stored_slice_nodes() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
     for_each(n, [=] CAPFLOW_LAMBDA(Index cell) {
         const Index in_slice = cell % per_slice;
-        const Index node = nodes == nullptr
-                               ? in_slice
-                               : (nodes[in_slice] & 0xffffu) + nx * (nodes[in_slice] >> 16);
+        const Index node = nodes == nullptr ? in_slice
+                                            : (nodes[in_slice].place & 0xffffu) +
+                                                  nx * (nodes[in_slice].place >> 16);
         Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by, uz[node] - Real(0.5) * bz};
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)

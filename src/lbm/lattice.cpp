@@ -101,6 +101,25 @@ struct SparseRows {
     std::vector<std::uint32_t> nodes;    ///< per stored cell of a slice, x | y << 16
 };
 
+/// The records of a slice's stored cells (StoredNode): each one's place and its node's
+/// links, taken by node_links() from the host's tables.
+std::vector<StoredNode> stored_nodes(const LatticeShape& shape, const SliceBoundary& b,
+                                     const SparseRows& rows)
+{
+    LatticeView<float> tables;
+    tables.shape = shape;
+    tables.kind = b.kind.data();
+    tables.link_mask = b.link_mask.data();
+    tables.row_start = rows.row_start.data();
+    std::vector<StoredNode> records;
+    records.reserve(rows.nodes.size());
+    for (const std::uint32_t place : rows.nodes) {
+        const Index x = place & 0xffffu, y = place >> 16;
+        records.push_back({place, node_links(tables, CellPlace{x, y, 0, x + shape.nx * y})});
+    }
+    return records;
+}
+
 SparseRows sparse_rows(const LatticeShape& shape, const SliceBoundary& b)
 {
     SparseRows rows;
@@ -167,7 +186,7 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
         m_stored_per_slice = static_cast<Index>(rows.nodes.size());
         m_node_slot = std::move(rows.node_slot);
         m_row_start = DeviceBuffer<std::int32_t>(rows.row_start);
-        m_stored_nodes = DeviceBuffer<std::uint32_t>(rows.nodes);
+        m_stored_nodes = DeviceBuffer<StoredNode>(stored_nodes(shape, boundary, rows));
     } else {
         m_stored_per_slice = shape.n_slice();
     }

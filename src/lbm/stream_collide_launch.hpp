@@ -46,25 +46,32 @@ void for_each_cell(Index n, F f)
 template <class Real, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
-    const Index n_slice = lattice.shape().n_slice();
-    const bool sparse = lattice.storage() == PopulationStorage::sparse;
-    if (sparse || lattice.cell_launch() == CellLaunch::fluid_cells) {
-        // Slice s of the range, the j-th node of the slice's list (the same in every
-        // slice), x and y packed: the stored cell j of the slice in the sparse storage, a
-        // cell of the box otherwise.
-        const std::uint32_t* nodes =
-            sparse ? lattice.stored_slice_nodes() : lattice.launched_slice_nodes();
-        const auto n_listed = static_cast<std::uint32_t>(sparse ? lattice.stored_per_slice()
-                                                                : lattice.n_launched_slice_nodes());
-        const Index nx = lattice.shape().nx;
+    const Index n_slice = lattice.shape().n_slice(), nx = lattice.shape().nx;
+    if (lattice.storage() == PopulationStorage::sparse) {
+        // Slice s of the range, the j-th stored cell of the slice: its record (the same in
+        // every slice) gives its place and its links in one load.
+        const StoredNode* nodes = lattice.stored_slice_nodes();
+        const auto n_listed = static_cast<std::uint32_t>(lattice.stored_per_slice());
+        for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
+            const auto j = static_cast<std::uint32_t>(i);
+            const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
+            const StoredNode node = nodes[listed];
+            const Index x = node.place & 0xffffu, y = node.place >> 16, z = first_slice + s;
+            cell.at(listed + n_listed * z, CellPlace{x, y, z, x + nx * y}, node.links);
+        });
+        return;
+    }
+    if (lattice.cell_launch() == CellLaunch::fluid_cells) {
+        // The j-th node of the slice's list (the same in every slice), x and y packed.
+        const std::uint32_t* nodes = lattice.launched_slice_nodes();
+        const auto n_listed = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
         for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
             const std::uint32_t packed = nodes[listed];
             const Index x = packed & 0xffffu, y = packed >> 16, z = first_slice + s;
             const Index slice_node = x + nx * y;
-            const Index stored = sparse ? listed + n_listed * z : slice_node + n_slice * z;
-            cell.at(stored, CellPlace{x, y, z, slice_node});
+            cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
         });
         return;
     }
@@ -74,9 +81,9 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         // tiles overhanging the section's edge leave their outer lanes idle.
         const std::uint32_t tile_x = lattice.cell_launch() == CellLaunch::tiles_16x2 ? 16 : 8;
         const std::uint32_t tile_y = 32 / tile_x;
-        const auto nx = static_cast<std::uint32_t>(lattice.shape().nx);
+        const auto nx32 = static_cast<std::uint32_t>(nx);
         const auto ny = static_cast<std::uint32_t>(lattice.shape().ny);
-        const std::uint32_t tiles_x = (nx + tile_x - 1) / tile_x;
+        const std::uint32_t tiles_x = (nx32 + tile_x - 1) / tile_x;
         const std::uint32_t per_slice = 32 * tiles_x * ((ny + tile_y - 1) / tile_y);
         for_each_cell<Real, WallRule>(n_slices * per_slice, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
@@ -85,9 +92,9 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
             const std::uint32_t tile_row = tile / tiles_x;
             const std::uint32_t x = (tile - tile_row * tiles_x) * tile_x + lane % tile_x;
             const std::uint32_t y = tile_row * tile_y + lane / tile_x;
-            if (x >= nx || y >= ny)
+            if (x >= nx32 || y >= ny)
                 return;
-            const Index slice_node = x + static_cast<Index>(nx) * y, z = first_slice + s;
+            const Index slice_node = x + nx * y, z = first_slice + s;
             cell.at(slice_node + n_slice * z, CellPlace{x, y, z, slice_node});
         });
         return;

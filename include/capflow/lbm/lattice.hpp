@@ -86,8 +86,8 @@ public:
     /// packed x | y << 16: the fluid nodes and the solid ones that fill sectors.
     const std::uint32_t* launched_slice_nodes() const { return m_launched_nodes.data(); }
     Index n_launched_slice_nodes() const { return static_cast<Index>(m_launched_nodes.size()); }
-    /// The sparse storage's cells of a slice in their order, packed x | y << 16.
-    const std::uint32_t* stored_slice_nodes() const { return m_stored_nodes.data(); }
+    /// The sparse storage's cells of a slice in their order: place and links.
+    const StoredNode* stored_slice_nodes() const { return m_stored_nodes.data(); }
     /// Force density field, three SoA components (x, y, z) of n_cells each.
     Real* force_field() { return m_force.data(); }
     const Real* force_field() const { return m_force.data(); }
@@ -111,7 +111,7 @@ private:
     std::vector<std::int32_t> m_node_slot;
     Index m_stored_per_slice = 0;
     DeviceBuffer<std::int32_t> m_row_start;
-    DeviceBuffer<std::uint32_t> m_stored_nodes;
+    DeviceBuffer<StoredNode> m_stored_nodes;
     DeviceBuffer<Real> m_f[2];
     int m_current = 0;
     DeviceBuffer<std::uint8_t> m_kind;

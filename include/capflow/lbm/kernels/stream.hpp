@@ -160,6 +160,48 @@ struct CellPlace {
     Index x, y, z, slice_node;
 };
 
+/// NodeLinks::mask of a solid node (no fluid link is ever bit 31).
+inline constexpr std::uint32_t solid_node = std::uint32_t{1} << 31;
+
+/// What a pull needs of its cell's node before it can address the populations: the cut
+/// links (bit q set where x - c_q lies outside the channel; 0 in the bulk, solid_node for
+/// a solid node) and the steps in stored cells to the same x in the rows y - 1 and y + 1.
+/// The box reads them from three slice tables, the last two dependent on the first; the
+/// sparse storage keeps them with the cell's place in one record (StoredNode).
+struct NodeLinks {
+    std::uint32_t mask;
+    std::int32_t row_below, row_above;
+};
+
+/// A stored cell of a slice in the sparse storage: its place (x | y << 16) and its node's
+/// links, 16 bytes read in one load, so that the fused step's 19 population loads wait
+/// for one table read instead of a chain of three (the place, then the kind and the row
+/// starts, then the link mask), each an L2 round trip on a large cross-section.
+struct alignas(16) StoredNode {
+    std::uint32_t place;
+    NodeLinks links;
+};
+
+/// The links of node p from the view's slice tables.
+template <class Real>
+CAPFLOW_HD inline NodeLinks node_links(const LatticeView<Real>& v, const CellPlace& p)
+{
+    const std::uint8_t kind = v.kind[p.slice_node];
+    NodeLinks links{kind == 0   ? solid_node
+                    : kind == 2 ? v.link_mask[p.slice_node]
+                                : std::uint32_t{0},
+                    0, 0};
+    if (v.row_start != nullptr) {
+        const std::int32_t* row = v.row_start + p.y + 1;
+        links.row_below = row[-1] - row[0];
+        links.row_above = row[1] - row[0];
+    } else {
+        links.row_below = -static_cast<std::int32_t>(v.shape.nx);
+        links.row_above = static_cast<std::int32_t>(v.shape.nx);
+    }
+    return links;
+}
+
 /// The place of a cell, from two 32-bit divisions: the GPU emulates 64-bit integer
 /// division in ~100 instructions, 32-bit in ~20, and the fused kernel needs this for
 /// every cell (a rank's lattice holds fewer than 2^32 cells: Lattice checks).
@@ -178,28 +220,22 @@ CAPFLOW_HD inline CellPlace locate(const LatticeShape& s, Index cell)
 /// Cell indices in 32 bits (a rank's lattice holds fewer than 2^32 cells: Lattice checks),
 /// added modulo 2^32: an index is in range once its wrap is added, and a 32-bit index into
 /// a population's array is one multiply-add on the GPU. A step in y moves by nx in the
-/// box and by the difference of two rows' starts in the sparse storage (two loads from a
-/// table of ny + 2 entries, which stays in cache); an x + d that is held lies in its row's
-/// run, so its cell is that row's start plus its x. In x a sparse row of a periodic
-/// channel is whole (Lattice), so the box's wrap applies.
+/// box and by the difference of two rows' starts in the sparse storage (NodeLinks); an
+/// x + d that is held lies in its row's run, so its cell is that row's start plus its x.
+/// In x a sparse row of a periodic channel is whole (Lattice), so the box's wrap applies.
 struct Neighbourhood {
     using Cell32 = std::uint32_t;
     Cell32 here, nx, row_below, row_above, n_slice, x_low, x_high, z_low, z_high;
 
     template <class Real>
-    CAPFLOW_HD Neighbourhood(const LatticeView<Real>& v, Index cell, const CellPlace& p)
+    CAPFLOW_HD Neighbourhood(const LatticeView<Real>& v, Index cell, const CellPlace& p,
+                             const NodeLinks& links)
         : here(static_cast<Cell32>(cell)), nx(static_cast<Cell32>(v.shape.nx)),
+          row_below(static_cast<Cell32>(links.row_below)),
+          row_above(static_cast<Cell32>(links.row_above)),
           n_slice(static_cast<Cell32>(v.slice_stride()))
     {
         const LatticeShape& s = v.shape;
-        if (v.row_start != nullptr) {
-            const std::int32_t* row = v.row_start + p.y + 1;
-            row_below = static_cast<Cell32>(row[-1] - row[0]);
-            row_above = static_cast<Cell32>(row[1] - row[0]);
-        } else {
-            row_below = Cell32(0) - nx;
-            row_above = nx;
-        }
         // Added to x + d where it leaves the box through a periodic end: x for plates
         // only, z always, at the ring's ends and at the box's (the ghost slices of a rank
         // are never updated, but the moments of a whole box are taken).
@@ -249,12 +285,11 @@ CAPFLOW_HD inline int count_bits(std::uint32_t v)
 /// the links' tables and Bouzidi's one load for a wall beyond the half-way point.
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
-                            const CellPlace& p, Real (&g)[n_velocities])
+                            const CellPlace& p, const NodeLinks& links, Real (&g)[n_velocities])
 {
     const Index n = v.n_stored;
-    const Neighbourhood at(v, cell, p);
-    const std::uint32_t mask =
-        v.kind[p.slice_node] == 2 ? v.link_mask[p.slice_node] : std::uint32_t{0};
+    const Neighbourhood at(v, cell, p, links);
+    const std::uint32_t mask = links.mask;
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
     g[0] = f[at.here] + v.shift(0);
@@ -280,6 +315,14 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
             ++link;
         }
     }
+}
+
+/// The same, the node's links read from the view's tables.
+template <class WallRule, class Real>
+CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
+                            const CellPlace& p, Real (&g)[n_velocities])
+{
+    pull<WallRule>(f, v, cell, p, node_links(v, p), g);
 }
 
 /// The same, locating the cell itself (the box storage, where a cell's index is its place).
@@ -308,7 +351,8 @@ CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>
                node32 = static_cast<std::uint32_t>(node);
     const std::uint32_t y = node32 / nx, x = node32 - y * nx;
     const Index cell = v.stored_cell(x, y, z);
-    const Neighbourhood at(v, cell, CellPlace{x, y, z, node});
+    const CellPlace place{x, y, z, node};
+    const Neighbourhood at(v, cell, place, node_links(v, place));
     const Real reflected = f[qb * n + cell] + v.shift(qb);
     return wall_rule_incoming<WallRule>(
         v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
@@ -322,12 +366,13 @@ CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>
 /// in the pass, which runs over the cut links alone.
 template <class Real>
 CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
-                                            const CellPlace& p, Real (&g)[n_velocities])
+                                            const CellPlace& p, const NodeLinks& links,
+                                            Real (&g)[n_velocities])
 {
     const Index n = v.n_stored;
-    const Neighbourhood at(v, cell, p);
-    const bool boundary = v.kind[p.slice_node] == 2;
-    const std::uint32_t mask = boundary ? v.link_mask[p.slice_node] : std::uint32_t{0};
+    const Neighbourhood at(v, cell, p, links);
+    const std::uint32_t mask = links.mask;
+    const bool boundary = mask != 0;
     // The node's first link in the box: slice after slice, nodes in order within one.
     const auto first_link =
         boundary ? static_cast<std::uint32_t>(p.z * v.links_per_slice + v.link_offset[p.slice_node])
@@ -340,6 +385,14 @@ CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Rea
         g[q] = cut ? v.wall_incoming[first_link + count_bits(below)]
                    : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))] + v.shift(q);
     }
+}
+
+/// The same, the node's links read from the view's tables.
+template <class Real>
+CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
+                                            const CellPlace& p, Real (&g)[n_velocities])
+{
+    pull_after_wall_pass(f, v, cell, p, node_links(v, p), g);
 }
 
 } // namespace capflow::lbm

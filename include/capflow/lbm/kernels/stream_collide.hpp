@@ -34,15 +34,21 @@ struct StreamCollideCell {
     /// A cell of the box (the box storage).
     CAPFLOW_HD void operator()(Index cell) const { at(cell, locate(lattice.shape, cell)); }
 
-    /// Stored cell `cell` at a known place: solid cells only fill the sectors they share
-    /// with fluid cells.
+    /// Stored cell `cell` at a known place, its node's links read from the slice tables.
     CAPFLOW_HD void at(Index cell, const CellPlace& place) const
     {
-        if (lattice.kind[place.slice_node] == 0) {
+        at(cell, place, node_links(lattice, place));
+    }
+
+    /// Stored cell `cell` at a known place with its node's links in hand: solid cells only
+    /// fill the sectors they share with fluid cells.
+    CAPFLOW_HD void at(Index cell, const CellPlace& place, const NodeLinks& links) const
+    {
+        if (links.mask == solid_node) {
             fill_shared_sectors(cell, place);
             return;
         }
-        update(cell, place);
+        update(cell, place, links);
     }
 
     /// Writes the rest state (0: populations are shifted, g = f - w) into the populations
@@ -69,13 +75,13 @@ struct StreamCollideCell {
     }
 
     /// A fluid cell at a known place.
-    CAPFLOW_HD void update(Index cell, const CellPlace& place) const
+    CAPFLOW_HD void update(Index cell, const CellPlace& place, const NodeLinks& links) const
     {
         Real g[n_velocities];
         if constexpr (std::is_same_v<WallRule, AfterWallPass>)
-            pull_after_wall_pass(f_in, lattice, cell, place, g);
+            pull_after_wall_pass(f_in, lattice, cell, place, links, g);
         else
-            pull<WallRule>(f_in, lattice, cell, place, g);
+            pull<WallRule>(f_in, lattice, cell, place, links, g);
         Real gx = fx, gy = fy, gz = fz;
         if constexpr (field == ForceField::per_cell) {
             // The force field covers the box, whatever the populations' storage.
