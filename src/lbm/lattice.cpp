@@ -102,7 +102,7 @@ struct SparseRows {
 };
 
 /// The records of a slice's stored cells (StoredNode): each one's place and its node's
-/// links, taken by node_links() from the host's tables.
+/// cut links, taken by node_links() from the host's tables.
 std::vector<StoredNode> stored_nodes(const LatticeShape& shape, const SliceBoundary& b,
                                      const SparseRows& rows)
 {
@@ -115,7 +115,7 @@ std::vector<StoredNode> stored_nodes(const LatticeShape& shape, const SliceBound
     records.reserve(rows.nodes.size());
     for (const std::uint32_t place : rows.nodes) {
         const Index x = place & 0xffffu, y = place >> 16;
-        records.push_back({place, node_links(tables, CellPlace{x, y, 0, x + shape.nx * y})});
+        records.push_back({place, node_links(tables, CellPlace{x, y, 0, x + shape.nx * y}).mask});
     }
     return records;
 }

@@ -49,7 +49,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
     const Index n_slice = lattice.shape().n_slice(), nx = lattice.shape().nx;
     if (lattice.storage() == PopulationStorage::sparse) {
         // Slice s of the range, the j-th stored cell of the slice: its record (the same in
-        // every slice) gives its place and its links in one load.
+        // every slice) gives its place and its cut links in one load.
         const StoredNode* nodes = lattice.stored_slice_nodes();
         const auto n_listed = static_cast<std::uint32_t>(lattice.stored_per_slice());
         for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
@@ -57,7 +57,8 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
             const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
             const StoredNode node = nodes[listed];
             const Index x = node.place & 0xffffu, y = node.place >> 16, z = first_slice + s;
-            cell.at(listed + n_listed * z, CellPlace{x, y, z, x + nx * y}, node.links);
+            const CellPlace place{x, y, z, x + nx * y};
+            cell.at(listed + n_listed * z, place, node_links(cell.lattice, place, node.mask));
         });
         return;
     }

@@ -166,40 +166,45 @@ inline constexpr std::uint32_t solid_node = std::uint32_t{1} << 31;
 /// What a pull needs of its cell's node before it can address the populations: the cut
 /// links (bit q set where x - c_q lies outside the channel; 0 in the bulk, solid_node for
 /// a solid node) and the steps in stored cells to the same x in the rows y - 1 and y + 1.
-/// The box reads them from three slice tables, the last two dependent on the first; the
-/// sparse storage keeps them with the cell's place in one record (StoredNode).
 struct NodeLinks {
     std::uint32_t mask;
     std::int32_t row_below, row_above;
 };
 
 /// A stored cell of a slice in the sparse storage: its place (x | y << 16) and its node's
-/// links, 16 bytes read in one load, so that the fused step's 19 population loads wait
-/// for one table read instead of a chain of three (the place, then the kind and the row
-/// starts, then the link mask), each an L2 round trip on a large cross-section.
-struct alignas(16) StoredNode {
-    std::uint32_t place;
-    NodeLinks links;
+/// cut links (NodeLinks::mask), 8 bytes read in one load. The box's tables give the mask
+/// only after the kind, and the place only from the thread's list: a chain of three
+/// dependent reads, each an L2 round trip once the populations streaming through L1 have
+/// evicted the tables, before the first population load can issue. With the record the
+/// chain is the record (L2) and the row starts (ny + 2 entries, read by every thread of a
+/// slice: in L1). A 16-byte record with the row steps in it as well measured slower on a
+/// large section (docs/performance.md, twenty-sixth session): its table took L2 room from
+/// the populations.
+struct alignas(8) StoredNode {
+    std::uint32_t place, mask;
 };
+
+/// The links of node p with its mask known: the row steps from the view.
+template <class Real>
+CAPFLOW_HD inline NodeLinks node_links(const LatticeView<Real>& v, const CellPlace& p,
+                                       std::uint32_t mask)
+{
+    if (v.row_start == nullptr)
+        return {mask, -static_cast<std::int32_t>(v.shape.nx),
+                static_cast<std::int32_t>(v.shape.nx)};
+    const std::int32_t* row = v.row_start + p.y + 1;
+    return {mask, row[-1] - row[0], row[1] - row[0]};
+}
 
 /// The links of node p from the view's slice tables.
 template <class Real>
 CAPFLOW_HD inline NodeLinks node_links(const LatticeView<Real>& v, const CellPlace& p)
 {
     const std::uint8_t kind = v.kind[p.slice_node];
-    NodeLinks links{kind == 0   ? solid_node
-                    : kind == 2 ? v.link_mask[p.slice_node]
-                                : std::uint32_t{0},
-                    0, 0};
-    if (v.row_start != nullptr) {
-        const std::int32_t* row = v.row_start + p.y + 1;
-        links.row_below = row[-1] - row[0];
-        links.row_above = row[1] - row[0];
-    } else {
-        links.row_below = -static_cast<std::int32_t>(v.shape.nx);
-        links.row_above = static_cast<std::int32_t>(v.shape.nx);
-    }
-    return links;
+    return node_links(v, p,
+                      kind == 0   ? solid_node
+                      : kind == 2 ? v.link_mask[p.slice_node]
+                                  : std::uint32_t{0});
 }
 
 /// The place of a cell, from two 32-bit divisions: the GPU emulates 64-bit integer
