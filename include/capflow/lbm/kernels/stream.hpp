@@ -120,13 +120,18 @@ struct BouzidiWall {
     CAPFLOW_HD static Real incoming(std::uint32_t mask, int q, Real s, Real wall_term,
                                     Real reflected, const Neighbour& neighbour, const Own& own)
     {
+        // f*_q(x) is read whichever branch takes it (a valid address for every cut link):
+        // read only for s >= 1/2, its load waited for s, and a cell's links one after the
+        // other for theirs, a round trip each after the populations. neighbour() is read
+        // only where x + c_q is inside the channel.
+        const Real self = own();
         if (s < Real(0.5)) {
             if ((mask >> opposite(q)) & 1u) // x + c_q is outside the channel too
                 return reflected + wall_term;
             return Real(2) * s * reflected + (Real(1) - Real(2) * s) * neighbour() + wall_term;
         }
         const Real inverse = Real(1) / (Real(2) * s);
-        return inverse * (reflected + (Real(2) * s - Real(1)) * own() + wall_term);
+        return inverse * (reflected + (Real(2) * s - Real(1)) * self + wall_term);
     }
 };
 
@@ -295,6 +300,9 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     const Index n = v.n_stored;
     const Neighbourhood at(v, cell, p, links);
     const std::uint32_t mask = links.mask;
+    // Read before the populations, so that the links' tables are not a round trip after
+    // them.
+    std::int32_t link = mask != 0 ? v.link_offset[p.slice_node] : 0;
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
     g[0] = f[at.here] + v.shift(0);
@@ -307,7 +315,6 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     }
     if (mask == 0)
         return;
-    std::int32_t link = v.link_offset[p.slice_node];
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         if ((mask >> q) & 1u) {
