@@ -157,17 +157,6 @@ std::vector<Real> to_real(const std::vector<double>& values)
     return std::vector<Real>(values.begin(), values.end());
 }
 
-/// 1 / (2 s) per link, from s as the kernels hold it (LatticeView::link_half_inverse).
-template <class Real>
-std::vector<Real> half_inverses(const std::vector<double>& fraction)
-{
-    std::vector<Real> inverse;
-    inverse.reserve(fraction.size());
-    for (const double s : fraction)
-        inverse.push_back(Real(1) / (Real(2) * static_cast<Real>(s)));
-    return inverse;
-}
-
 } // namespace
 
 template <class Real>
@@ -175,7 +164,6 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                        bool with_force_field, PopulationStorage storage)
     : m_shape(shape), m_storage(storage), m_kind(boundary.kind), m_link_mask(boundary.link_mask),
       m_link_offset(boundary.link_offset), m_link_fraction(to_real<Real>(boundary.fraction)),
-      m_link_half_inverse(half_inverses<Real>(boundary.fraction)),
       m_link_wall_term(wall_terms<Real>(boundary))
 {
     if (static_cast<Index>(boundary.kind.size()) != shape.n_slice())
@@ -235,7 +223,6 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     v.link_mask = m_link_mask.data();
     v.link_offset = m_link_offset.data();
     v.link_fraction = m_link_fraction.data();
-    v.link_half_inverse = m_link_half_inverse.data();
     v.link_wall_term = m_link_wall_term.data();
     v.wall_rule = rule;
     v.links_per_slice = links_per_slice();

@@ -28,12 +28,6 @@ struct Fixture {
     std::vector<std::int32_t> offset = std::vector<std::int32_t>(n_side * n_side, 0);
     std::vector<double> fraction{std::begin(cut_fraction), std::end(cut_fraction)};
     std::vector<double> wall_term{std::begin(cut_wall_term), std::end(cut_wall_term)};
-    std::vector<double> half_inverse = [this] {
-        std::vector<double> inverse;
-        for (const double s : fraction)
-            inverse.push_back(1.0 / (2.0 * s));
-        return inverse;
-    }();
     std::vector<double> f;
 
     Fixture()
@@ -49,10 +43,8 @@ struct Fixture {
     }
     LatticeView<double> view(WallRuleKind rule) const
     {
-        LatticeView<double> v{shape,         shape.n_cells(), kind.data(),      mask.data(),
-                              offset.data(), fraction.data(), wall_term.data(), rule};
-        v.link_half_inverse = half_inverse.data();
-        return v;
+        return {shape,         shape.n_cells(), kind.data(),      mask.data(),
+                offset.data(), fraction.data(), wall_term.data(), rule};
     }
     /// f*_q at the middle cell displaced by d c_q.
     double at(int q, int q_of_displacement, int d) const

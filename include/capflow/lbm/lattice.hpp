@@ -118,7 +118,6 @@ private:
     DeviceBuffer<std::uint32_t> m_link_mask;
     DeviceBuffer<std::int32_t> m_link_offset;
     DeviceBuffer<Real> m_link_fraction;
-    DeviceBuffer<Real> m_link_half_inverse;
     DeviceBuffer<Real> m_link_wall_term;
     DeviceBuffer<Real> m_force;
     DeviceBuffer<std::uint32_t> m_launched_nodes;

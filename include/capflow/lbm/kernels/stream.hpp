@@ -87,10 +87,6 @@ struct LatticeView {
     /// row_start[y + 1] + x of its slice; stored_per_slice cells a slice.
     const std::int32_t* row_start = nullptr;
     Index stored_per_slice = 0;
-    /// Per link 1 / (2 s), Bouzidi's factor where the wall lies beyond the half-way point:
-    /// divided once on the host, in Real, so a rule multiplies where it divided (an IEEE
-    /// division rounds alike on both, so the result is the same bitwise).
-    const Real* link_half_inverse = nullptr;
     CAPFLOW_HD Real shift(int q) const { return population_shift[q == 0 ? 0 : q <= 6 ? 1 : 2]; }
     /// Cells a slice holds: its stride in z.
     CAPFLOW_HD Index slice_stride() const
@@ -106,37 +102,22 @@ struct LatticeView {
     }
 };
 
-/// What a wall rule knows of cut link `link` of a slice: the fraction s of the link at
-/// which the wall lies, 1 / (2 s) and the moving-wall term 6 w_q c_q.u_w. A rule reads
-/// only what it uses (the loads of the others are dropped where it is known at compile
-/// time).
-template <class Real>
-struct CutLink {
-    Real s, half_inverse, wall_term;
-};
-
-template <class Real>
-CAPFLOW_HD inline CutLink<Real> cut_link(const LatticeView<Real>& v, std::int32_t link)
-{
-    return {v.link_fraction[link], v.link_half_inverse[link], v.link_wall_term[link]};
-}
-
 /// A wall rule returns the population a cut link q brings in from `reflected` =
 /// f*_qbar(x) (read in place of the cut link's source) and two values it asks for only
 /// where it needs them: neighbour() = f*_qbar(x + c_q), the value the pull brings in
 /// along qbar where qbar is not cut, and own() = f*_q(x).
 struct BounceBackWall {
     template <class Real, class Neighbour, class Own>
-    CAPFLOW_HD static Real incoming(std::uint32_t, int, const CutLink<Real>& link, Real reflected,
+    CAPFLOW_HD static Real incoming(std::uint32_t, int, Real, Real wall_term, Real reflected,
                                     const Neighbour&, const Own&)
     {
-        return reflected + link.wall_term;
+        return reflected + wall_term;
     }
 };
 
 struct BouzidiWall {
     template <class Real, class Neighbour, class Own>
-    CAPFLOW_HD static Real incoming(std::uint32_t mask, int q, const CutLink<Real>& link,
+    CAPFLOW_HD static Real incoming(std::uint32_t mask, int q, Real s, Real wall_term,
                                     Real reflected, const Neighbour& neighbour, const Own& own)
     {
         // f*_q(x) is read whichever branch takes it (a valid address for every cut link):
@@ -144,40 +125,39 @@ struct BouzidiWall {
         // other for theirs, a round trip each after the populations. neighbour() is read
         // only where x + c_q is inside the channel.
         const Real self = own();
-        const Real s = link.s, wall_term = link.wall_term;
         if (s < Real(0.5)) {
             if ((mask >> opposite(q)) & 1u) // x + c_q is outside the channel too
                 return reflected + wall_term;
             return Real(2) * s * reflected + (Real(1) - Real(2) * s) * neighbour() + wall_term;
         }
-        return link.half_inverse * (reflected + (Real(2) * s - Real(1)) * self + wall_term);
+        const Real inverse = Real(1) / (Real(2) * s);
+        return inverse * (reflected + (Real(2) * s - Real(1)) * self + wall_term);
     }
 };
 
 /// The rule chosen per call from view.wall_rule: part of the "every option" kernel.
 struct RuntimeWallRule {
     template <class Real, class Neighbour, class Own>
-    CAPFLOW_HD static Real incoming(WallRuleKind rule, std::uint32_t mask, int q,
-                                    const CutLink<Real>& link, Real reflected,
-                                    const Neighbour& neighbour, const Own& own)
+    CAPFLOW_HD static Real incoming(WallRuleKind rule, std::uint32_t mask, int q, Real s,
+                                    Real wall_term, Real reflected, const Neighbour& neighbour,
+                                    const Own& own)
     {
         if (rule == WallRuleKind::bouzidi)
-            return BouzidiWall::incoming(mask, q, link, reflected, neighbour, own);
-        return BounceBackWall::incoming(mask, q, link, reflected, neighbour, own);
+            return BouzidiWall::incoming(mask, q, s, wall_term, reflected, neighbour, own);
+        return BounceBackWall::incoming(mask, q, s, wall_term, reflected, neighbour, own);
     }
 };
 
 /// Calls the rule, passing the view's rule kind to the run-time one.
 template <class WallRule, class Real, class Neighbour, class Own>
 CAPFLOW_HD inline Real wall_rule_incoming(const LatticeView<Real>& v, std::uint32_t mask, int q,
-                                          std::int32_t link, Real reflected,
+                                          Real s, Real wall_term, Real reflected,
                                           const Neighbour& neighbour, const Own& own)
 {
     if constexpr (std::is_same_v<WallRule, RuntimeWallRule>)
-        return WallRule::incoming(v.wall_rule, mask, q, cut_link(v, link), reflected, neighbour,
-                                  own);
+        return WallRule::incoming(v.wall_rule, mask, q, s, wall_term, reflected, neighbour, own);
     else
-        return WallRule::incoming(mask, q, cut_link(v, link), reflected, neighbour, own);
+        return WallRule::incoming(mask, q, s, wall_term, reflected, neighbour, own);
 }
 
 /// A cell's coordinates in the box and its node in the slice tables.
@@ -342,8 +322,8 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
             // uncut entries of g, which keep their pulled values.
             const int qb = opposite(q);
             g[q] = wall_rule_incoming<WallRule>(
-                v, mask, q, link, g[q], [&] { return g[qb]; },
-                [&] { return f[q * n + cell] + v.shift(q); });
+                v, mask, q, v.link_fraction[link], v.link_wall_term[link], g[q],
+                [&] { return g[qb]; }, [&] { return f[q * n + cell] + v.shift(q); });
             ++link;
         }
     }
@@ -387,7 +367,7 @@ CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>
     const Neighbourhood at(v, cell, place, node_links(v, place));
     const Real reflected = f[qb * n + cell] + v.shift(qb);
     return wall_rule_incoming<WallRule>(
-        v, v.link_mask[node], q, static_cast<std::int32_t>(link), reflected,
+        v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
         [&] { return f[qb * n + at.shifted(dx, dy, dz)] + v.shift(qb); },
         [&] { return f[q * n + cell] + v.shift(q); });
 }
