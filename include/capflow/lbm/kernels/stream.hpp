@@ -292,7 +292,7 @@ CAPFLOW_HD inline int count_bits(std::uint32_t v)
 /// rule, from the values in hand. A warp that holds a boundary cell (on the paper's
 /// 80 x 80 cross-section most do: every row of the tube has two) so issues its 18 loads
 /// together, as a warp of bulk cells does, and then diverges for the rules' arithmetic,
-/// the links' tables and Bouzidi's one load for a wall beyond the half-way point.
+/// the links' tables and Bouzidi's load of f*_q(x) (BouzidiWall).
 template <class WallRule, class Real>
 CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, const NodeLinks& links, Real (&g)[n_velocities])
