@@ -6,7 +6,7 @@
 # other launches (tiles of the section, a thread per fluid cell; the Fig. 5 step too), on the
 # Fig. 2 scene and on the large lattice (the others with MRT and on the large lattice
 # too), then the CPU-GPU comparison of the capsule scene. The bandwidth limit is
-# PEAK_BANDWIDTH (B/s, read + write), by default 3.0e12 (the H100's measured copy rate);
+# PEAK_BANDWIDTH (B/s, read + write), by default 0: each bench measures the card's copy rate;
 # tools/gpu-carried-batch.sh passes the rate the pull ceiling measured on the card at
 # hand. Results in $OUT/quick-compare.txt.
 # Usage (repository root, GPU machine, .carry carried):
@@ -32,7 +32,7 @@ for prec in fp32 fp64; do
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$log"
 timing=(--steps 200 --repeats 5 --warmup 50)
-peak=${PEAK_BANDWIDTH:-3.0e12}
+peak=${PEAK_BANDWIDTH:-0}
 echo "bandwidth limit: $peak B/s" | tee -a "$log"
 solvers=("$@")
 [[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin .carry/gpu-bin-base)

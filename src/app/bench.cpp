@@ -2,7 +2,9 @@
 #include "capflow/app/commands.hpp"
 #include "capflow/app/fluid_simulation.hpp"
 #include "capflow/app/simulation.hpp"
+#include "capflow/core/device_buffer.hpp"
 #include "capflow/core/device_info.hpp"
+#include "capflow/core/device_memory.hpp"
 #include "capflow/core/error.hpp"
 #include "capflow/core/stopwatch.hpp"
 #include "capflow/membrane/mesh_ordering.hpp"
@@ -369,10 +371,36 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
     return baseline && baseline->n_regressions() > 0 ? exit_regression : exit_done;
 }
 
+/// The device's copy rate [B/s, read + write], the roofline's limit where --peak-bandwidth
+/// is not given: a device-to-device copy (cudaMemcpy on the GPU, memcpy on the CPU) of
+/// 512 MiB, beyond any cache (an H100's L2 holds 50 MB), the median of five after two
+/// warm-ups. Issue 6 states the H100's limit as 2.99 TB/s measured this way; an H200
+/// copies at ~4.28 TB/s, so a fixed default would misstate every other card's ratio.
+double measured_copy_bandwidth()
+{
+    const std::size_t bytes = std::size_t{512} << 20;
+    DeviceBuffer<unsigned char> from(bytes), to(bytes);
+    Stopwatch watch;
+    std::vector<double> seconds;
+    for (int i = 0; i < 7; ++i) {
+        watch.start();
+        memory::copy_on_device(to.data(), from.data(), bytes);
+        const double s = watch.stop();
+        if (i >= 2)
+            seconds.push_back(s);
+    }
+    std::sort(seconds.begin(), seconds.end());
+    return 2.0 * static_cast<double>(bytes) / seconds[seconds.size() / 2];
+}
+
 } // namespace
 
 int bench(const BenchOptions& o, std::ostream& out)
 {
+    if (o.peak_bandwidth < 0.0)
+        throw InputError("--peak-bandwidth",
+                         "is " + std::to_string(o.peak_bandwidth) +
+                             " B/s; allowed: > 0, or 0 to measure the device's copy rate");
     std::optional<BenchBaseline> baseline;
     if (!o.check.empty())
         baseline.emplace(o.check, o.check_tolerance);
@@ -427,7 +455,11 @@ int bench(const BenchOptions& o, std::ostream& out)
     std::ofstream json;
     if (!o.json.empty())
         json.open(o.json, std::ios::app);
+    const bool measure_peak = o.peak_bandwidth == 0.0;
+    const double peak_bandwidth = measure_peak ? measured_copy_bandwidth() : o.peak_bandwidth;
     fmt::print(out, "device: {} ({})\n", device.name, device.backend);
+    fmt::print(out, "bandwidth limit: {:.1f} GB/s read + write ({})\n", 1e-9 * peak_bandwidth,
+               measure_peak ? "the device-to-device copy, measured now" : "--peak-bandwidth");
     fmt::print(out, "lattice: {} D = {} cells, L = {} cells; {} collision, {} walls\n", o.shape,
                o.diameter, o.length, o.collision, o.wall);
     fmt::print(out, "{:<12} {:<7} {:<9} {:<5} {:>12} {:>10} {:>8} {:>10} {:>8}\n", "kernel",
@@ -440,7 +472,7 @@ int bench(const BenchOptions& o, std::ostream& out)
                     const BenchResult r =
                         precision == "fp32" ? time_kernel<float>(o, scene, generic, cells, stage)
                                             : time_kernel<double>(o, scene, generic, cells, stage);
-                    const double ratio = r.bandwidth / o.peak_bandwidth;
+                    const double ratio = r.bandwidth / peak_bandwidth;
                     fmt::print(out,
                                "{:<12} {:<7} {:<9} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} "
                                "{:>7.1f}%\n",
@@ -454,10 +486,12 @@ int bench(const BenchOptions& o, std::ostream& out)
                             "\"precision\": \"{}\", "
                             "\"cells\": {}, \"fluid_cells\": {}, \"median_step_s\": {:.6e}, "
                             "\"mlups\": {:.2f}, \"bytes_per_update\": {:.2f}, "
-                            "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}}}\n",
+                            "\"bandwidth_gbs\": {:.2f}, \"fraction_of_peak\": {:.4f}, "
+                            "\"peak_bandwidth_gbs\": {:.2f}}}\n",
                             device.name, o.shape, o.diameter, o.length, o.collision, o.wall,
                             r.kernel, r.launch, r.wall_stage, r.precision, r.cells, r.fluid_cells,
-                            r.median_s, r.mlups, r.bytes_per_update, 1e-9 * r.bandwidth, ratio);
+                            r.median_s, r.mlups, r.bytes_per_update, 1e-9 * r.bandwidth, ratio,
+                            1e-9 * peak_bandwidth);
                     if (check) {
                         BenchKey key{{"device", device.name},
                                      {"shape", o.shape},

@@ -101,7 +101,8 @@ int main(int argc, char** argv)
     bench->add_option("--repeats", bench_options.repeats, "timed repeats (median reported)");
     bench->add_option("--warmup", bench_options.warmup, "untimed steps first");
     bench->add_option("--peak-bandwidth", bench_options.peak_bandwidth,
-                      "copy bandwidth in bytes/s (read + write) for the roofline ratio");
+                      "copy bandwidth in bytes/s (read + write) for the roofline ratio; "
+                      "default: measured first, a device-to-device copy of 2 x 512 MiB");
     bench->add_option("--json", bench_options.json, "append results as JSON lines to this file");
     bench->add_option("--scene", bench_options.scene,
                       "time the stages of a scene's step (fluid, capsule) instead");

@@ -43,8 +43,10 @@ struct BenchOptions {
     int steps = 100;                  ///< steps per timed repeat
     int repeats = 7;
     int warmup = 20;
-    double peak_bandwidth = 2.99e12; ///< bytes/s read + write of a device-to-device copy
-    std::string json;                ///< write results as JSON lines here too
+    /// Bytes/s read + write of a device-to-device copy, the roofline's limit; 0: measured on
+    /// the device at hand before the timings (measured_copy_bandwidth).
+    double peak_bandwidth = 0.0;
+    std::string json;  ///< write results as JSON lines here too
     std::string scene; ///< time the stages of this scene's full step instead (capsule cost)
     std::string check; ///< compare with this baseline (JSON lines of an earlier --json)
     /// Allowed loss against the baseline: medians of repeats on one card spread by ~1-2 %,
