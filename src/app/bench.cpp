@@ -375,7 +375,9 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
 /// is not given: a device-to-device copy (cudaMemcpy on the GPU, memcpy on the CPU) of
 /// 512 MiB, beyond any cache (an H100's L2 holds 50 MB), the median of five after two
 /// warm-ups. Issue 6 states the H100's limit as 2.99 TB/s measured this way; an H200
-/// copies at ~4.28 TB/s, so a fixed default would misstate every other card's ratio.
+/// copies at ~4.28 TB/s, so a fixed default would misstate every other card's ratio. On
+/// the CPU memcpy runs on one thread, below what the OpenMP kernel's threads together
+/// draw on a many-core socket: there the ratio is an upper bound.
 double measured_copy_bandwidth()
 {
     const std::size_t bytes = std::size_t{512} << 20;
@@ -399,8 +401,9 @@ int bench(const BenchOptions& o, std::ostream& out)
 {
     if (o.peak_bandwidth < 0.0)
         throw InputError("--peak-bandwidth",
-                         "is " + std::to_string(o.peak_bandwidth) +
-                             " B/s; allowed: > 0, or 0 to measure the device's copy rate");
+                         fmt::format("is {:g} B/s; allowed: > 0, or 0 to measure the "
+                                     "device's copy rate",
+                                     o.peak_bandwidth));
     std::optional<BenchBaseline> baseline;
     if (!o.check.empty())
         baseline.emplace(o.check, o.check_tolerance);

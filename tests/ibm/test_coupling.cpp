@@ -273,6 +273,8 @@ TEST_P(Coupling, OnePassRungeKuttaStepIsTheFourStagesBitwise)
             ASSERT_EQ(x_one[i].y, x_staged[i].y) << to_string(layout) << ", node " << i;
             ASSERT_EQ(x_one[i].z, x_staged[i].z) << to_string(layout) << ", node " << i;
             ASSERT_EQ(u_one[i].x, u_staged[i].x) << to_string(layout) << ", node " << i;
+            ASSERT_EQ(u_one[i].y, u_staged[i].y) << to_string(layout) << ", node " << i;
+            ASSERT_EQ(u_one[i].z, u_staged[i].z) << to_string(layout) << ", node " << i;
         }
         EXPECT_GT(norm(x_one[0] - nodes.x[0]), 0.01) << "the field moves the nodes";
     }

@@ -120,10 +120,9 @@ struct BouzidiWall {
     CAPFLOW_HD static Real incoming(std::uint32_t mask, int q, Real s, Real wall_term,
                                     Real reflected, const Neighbour& neighbour, const Own& own)
     {
-        // f*_q(x) is read whichever branch takes it (a valid address for every cut link):
-        // read only for s >= 1/2, its load waited for s, and a cell's links one after the
-        // other for theirs, a round trip each after the populations. neighbour() is read
-        // only where x + c_q is inside the channel.
+        // f*_q(x) is read whichever branch is taken (a valid address for every cut link),
+        // so that its load need not wait for s; neighbour() is read only where x + c_q is
+        // inside the channel (in the wall pass it is a load, outside the store there).
         const Real self = own();
         if (s < Real(0.5)) {
             if ((mask >> opposite(q)) & 1u) // x + c_q is outside the channel too
