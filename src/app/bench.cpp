@@ -43,9 +43,20 @@ io::Scene bench_scene(const BenchOptions& o, const std::string& precision)
     scene.numerics.collision = o.collision == "bgk"   ? lbm::CollisionKind::bgk
                                : o.collision == "mrt" ? lbm::CollisionKind::mrt
                                                       : lbm::CollisionKind::trt;
-    scene.numerics.precision = precision == "fp32" ? io::Precision::fp32 : io::Precision::fp64;
+    // fp16s: fp32 arithmetic, the populations stored in 16 bits.
+    scene.numerics.precision = precision == "fp64" ? io::Precision::fp64 : io::Precision::fp32;
+    if (precision == "fp16s")
+        scene.numerics.population_format = lbm::PopulationFormat::fp16s;
     scene.run.t_star_end = 1.0;
     return scene;
+}
+
+/// A scene's arithmetic, or fp16s where its populations are stored in 16 bits.
+std::string precision_label(const io::Scene& scene)
+{
+    if (scene.numerics.population_format == lbm::PopulationFormat::fp16s)
+        return "fp16s";
+    return io::to_string(scene.numerics.precision);
 }
 
 struct BenchResult {
@@ -99,12 +110,14 @@ BenchResult time_kernel(const BenchOptions& o, io::Scene scene, bool generic,
     result.kernel = generic ? "generic" : "specialised";
     result.launch = cells.name;
     result.wall_stage = stage == lbm::WallStage::separate ? "separate" : "fused";
-    result.precision = sizeof(Real) == 4 ? "fp32" : "fp64";
+    const bool fp16s = scene.numerics.population_format == lbm::PopulationFormat::fp16s;
+    result.precision = fp16s ? "fp16s" : sizeof(Real) == 4 ? "fp32" : "fp64";
     result.median_s = per_step[per_step.size() / 2];
     result.fluid_cells = sim.n_fluid_cells();
     result.cells = static_cast<long>(sim.channel().nx) * sim.channel().ny * sim.channel().nz;
     result.mlups = 1e-6 * static_cast<double>(result.fluid_cells) / result.median_s;
-    // Fewest bytes a fluid-cell update must move: 19 populations read and 19 written.
+    // Fewest bytes a fluid-cell update must move: 19 populations read and 19 written (2
+    // bytes each in fp16s).
     // The slice tables stay in cache; cut links add their fraction and wall term (and
     // for Bouzidi one more population), counted here per fluid cell on average. The wall
     // pass moves more (its result written and read back): this stays the fused minimum,
@@ -112,7 +125,8 @@ BenchResult time_kernel(const BenchOptions& o, io::Scene scene, bool generic,
     const double links_per_cell =
         static_cast<double>(sim.n_links()) / static_cast<double>(result.fluid_cells);
     const double link_bytes = links_per_cell * 2.0 * sizeof(Real);
-    result.bytes_per_update = 2.0 * 19.0 * sizeof(Real) + link_bytes;
+    const double population_bytes = fp16s ? 2.0 : static_cast<double>(sizeof(Real));
+    result.bytes_per_update = 2.0 * 19.0 * population_bytes + link_bytes;
     result.bandwidth =
         result.bytes_per_update * static_cast<double>(result.fluid_cells) / result.median_s;
     return result;
@@ -265,8 +279,7 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
     std::ostream null_stream(nullptr);
     std::ostream& shown = comm.is_root() ? out : null_stream;
     fmt::print(shown, "scene {} ({}) on {} rank(s): {} fluid cells{}; wall rules {}, {} launch\n",
-               scene.name, io::to_string(scene.numerics.precision), comm.size(),
-               sim.fluid().n_fluid_cells(),
+               scene.name, precision_label(scene), comm.size(), sim.fluid().n_fluid_cells(),
                sim.capsule() ? fmt::format(", capsule of {} triangles",
                                            sim.capsule()->membrane().n_triangles())
                              : "",
@@ -317,9 +330,8 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
                 *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", "
                                      "\"precision\": \"{}\", \"ranks\": {}, \"chain\": \"{}\", "
                                      "\"stages_s\": {{{}}}}}\n",
-                                     query_device().name, scene.name,
-                                     io::to_string(scene.numerics.precision), comm.size(), label,
-                                     stages);
+                                     query_device().name, scene.name, precision_label(scene),
+                                     comm.size(), label, stages);
             }
     }
     fmt::print(shown, "{:<28} {:>12.4f}   ({:.0f} bytes sent per rank per step)\n",
@@ -344,26 +356,25 @@ int bench_scene_stages(const BenchOptions& o, io::Scene scene, std::ostream& out
     }
     const std::string device = query_device().name;
     if (json && comm.is_root())
-        *json << fmt::format("{{\"device\": \"{}\", \"scene\": \"{}\", \"precision\": \"{}\", "
-                             "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
-                             "\"sequential_step_s\": {:.6e}, "
-                             "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
-                             "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
-                             "\"coupling_layout\": \"{}\", \"wall_stage\": \"{}\", "
-                             "\"launch\": \"{}\", "
-                             "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
-                             "\"step_per_stencil_cell_s\": {:.6e}, \"step_again_s\": {:.6e}, "
-                             "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
-                             device, scene.name, io::to_string(scene.numerics.precision),
-                             sim.fluid().n_fluid_cells(), comm.size(), step, sequential, fluid,
-                             capsule, halo, sim.fluid().halo_bytes(), mlups,
-                             ibm::to_string(ibm::default_coupling_layout), o.wall_stage,
-                             layout.name, step_in[0], capsule_in[0], step_in[1], step_again,
-                             capsule_in[1]);
+        *json << fmt::format(
+            "{{\"device\": \"{}\", \"scene\": \"{}\", \"precision\": \"{}\", "
+            "\"fluid_cells\": {}, \"ranks\": {}, \"step_s\": {:.6e}, "
+            "\"sequential_step_s\": {:.6e}, "
+            "\"fluid_s\": {:.6e}, \"capsule_s\": {:.6e}, \"halo_s\": {:.6e}, "
+            "\"halo_bytes\": {:.0f}, \"mlups\": {:.2f}, "
+            "\"coupling_layout\": \"{}\", \"wall_stage\": \"{}\", "
+            "\"launch\": \"{}\", "
+            "\"step_per_node_s\": {:.6e}, \"capsule_per_node_s\": {:.6e}, "
+            "\"step_per_stencil_cell_s\": {:.6e}, \"step_again_s\": {:.6e}, "
+            "\"capsule_per_stencil_cell_s\": {:.6e}}}\n",
+            device, scene.name, precision_label(scene), sim.fluid().n_fluid_cells(), comm.size(),
+            step, sequential, fluid, capsule, halo, sim.fluid().halo_bytes(), mlups,
+            ibm::to_string(ibm::default_coupling_layout), o.wall_stage, layout.name, step_in[0],
+            capsule_in[0], step_in[1], step_again, capsule_in[1]);
     if (baseline) {
         BenchKey key{{"device", device},
                      {"scene", scene.name},
-                     {"precision", io::to_string(scene.numerics.precision)},
+                     {"precision", precision_label(scene)},
                      {"ranks", std::to_string(comm.size())},
                      {"wall_stage", o.wall_stage}};
         baseline->compare(key, "step_s", step, false, shown);
@@ -421,10 +432,11 @@ int bench(const BenchOptions& o, std::ostream& out)
     }
     const DeviceInfo device = query_device();
     std::vector<std::string> precisions;
-    if (o.precision == "both" || o.precision == "fp32")
-        precisions.push_back("fp32");
-    if (o.precision == "both" || o.precision == "fp64")
-        precisions.push_back("fp64");
+    for (const char* precision : {"fp32", "fp16s", "fp64"}) {
+        const bool in_both = precision != std::string("fp16s");
+        if (o.precision == precision || o.precision == "all" || (o.precision == "both" && in_both))
+            precisions.push_back(precision);
+    }
     std::vector<bool> kernels;
     if (o.kernel == "both" || o.kernel == "specialised")
         kernels.push_back(false);
@@ -439,7 +451,9 @@ int bench(const BenchOptions& o, std::ostream& out)
             launches.push_back(layout);
     }
     if (precisions.empty())
-        throw InputError("--precision", "is '" + o.precision + "'; allowed: fp32, fp64, both");
+        throw InputError("--precision", "is '" + o.precision +
+                                            "'; allowed: fp32, fp64, fp16s (fp32 arithmetic, "
+                                            "16-bit populations), both (fp32 and fp64), all");
     if (kernels.empty())
         throw InputError("--kernel", "is '" + o.kernel + "'; allowed: specialised, generic, both");
     if (launches.empty())
@@ -472,9 +486,9 @@ int bench(const BenchOptions& o, std::ostream& out)
             for (const CellLayout& cells : launches)
                 for (const lbm::WallStage stage : stages) {
                     const io::Scene scene = bench_scene(o, precision);
-                    const BenchResult r =
-                        precision == "fp32" ? time_kernel<float>(o, scene, generic, cells, stage)
-                                            : time_kernel<double>(o, scene, generic, cells, stage);
+                    const BenchResult r = precision == "fp64"
+                                              ? time_kernel<double>(o, scene, generic, cells, stage)
+                                              : time_kernel<float>(o, scene, generic, cells, stage);
                     const double ratio = r.bandwidth / peak_bandwidth;
                     fmt::print(out,
                                "{:<12} {:<7} {:<9} {:<5} {:>12.4f} {:>10.1f} {:>8.1f} {:>10.1f} "

@@ -17,6 +17,10 @@ std::string physics_fingerprint(const io::Scene& scene, const io::LatticeUnits& 
     std::string f;
     f += fmt::format("lattice = {} x {} x {}\n", channel.nx, channel.ny, channel.nz);
     f += fmt::format("precision = {}\n", io::to_string(scene.numerics.precision));
+    // Named only where it is not the default, so that older checkpoints keep their print.
+    if (scene.numerics.population_format != lbm::PopulationFormat::full)
+        f += fmt::format("population_format = {}\n",
+                         io::to_string(scene.numerics.population_format));
     f += fmt::format("shape = {}\n", geometry::to_string(channel.shape));
     f += fmt::format("collision = {}\n", io::to_string(scene.numerics.collision));
     f += fmt::format("trt_magic = {:.17g}\n", scene.numerics.trt_magic);

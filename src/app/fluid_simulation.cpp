@@ -52,12 +52,15 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
       m_links(geometry::build_wall_links(m_channel)), m_n_fluid_slice(m_links.n_fluid),
       m_n_boundary_slice(m_links.n_boundary), m_n_links_slice(m_links.n_links),
       m_lattice(lattice_shape(m_channel, m_slabs), slice_boundary(m_links),
-                generic_kernel || scene.capsule.has_value(), scene.numerics.storage),
-      m_halo(m_comm, m_slabs, m_lattice.stored_per_slice())
+                generic_kernel || scene.capsule.has_value(), scene.numerics.storage,
+                scene.numerics.population_format),
+      m_halo(make_halo(m_comm, m_slabs, m_lattice))
 {
     const io::NumericsScene& n = scene.numerics;
     m_inputs.rates = lbm::make_collision_rates<Real>(n.collision, m_units.tau, n.trt_magic);
     m_inputs.wall_rule = scene.channel.wall;
+    // Local slice 1 is the slab's first, global slice local_begin.
+    m_inputs.rounding_z_offset = m_slabs.local_begin() - 1;
     // Only a capsule needs the per-cell force field (the generic kernel always reads it).
     const bool with_force_field = scene.capsule.has_value();
     m_stream_collide = lbm::select_stream_collide<Real>(n.collision, scene.channel.wall,
@@ -75,15 +78,18 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
         m_stages.push_back("drive: pulsatile body force F0 (1 + A sin(2 pi f t))");
     else
         m_stages.push_back("drive: steady body force F0");
-    m_stages.push_back("fluid: " +
-                       lbm::stream_collide_name(n.collision, scene.channel.wall, with_force_field,
-                                                generic_kernel) +
-                       " in " + io::to_string(n.precision) + ", " +
-                       (n.storage == lbm::PopulationStorage::sparse
-                            ? std::to_string(m_lattice.stored_per_slice()) + " of " +
-                                  std::to_string(m_channel.nx * m_channel.ny) +
-                                  " cells a slice stored (sparse)"
-                            : std::string("every cell of the box stored")));
+    m_stages.push_back(
+        "fluid: " +
+        lbm::stream_collide_name(n.collision, scene.channel.wall, with_force_field,
+                                 generic_kernel) +
+        " in " + io::to_string(n.precision) +
+        (n.population_format == lbm::PopulationFormat::fp16s ? " (populations stored in fp16s)"
+                                                             : "") +
+        ", " +
+        (n.storage == lbm::PopulationStorage::sparse
+             ? std::to_string(m_lattice.stored_per_slice()) + " of " +
+                   std::to_string(m_channel.nx * m_channel.ny) + " cells a slice stored (sparse)"
+             : std::string("every cell of the box stored")));
     m_stages.push_back("walls: " + io::to_string(scene.channel.wall) + " on " +
                        std::to_string(m_n_links_slice) + " cut links per slice");
     m_mass_correction = scene.channel.wall == lbm::WallRuleKind::bouzidi;
@@ -112,10 +118,54 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     if (m_slabs.n_ranks > 1)
         m_stages.push_back("halo: z-slabs over " + std::to_string(m_slabs.n_ranks) +
                            " ranks, 5 populations per face, " +
-                           (m_halo.host_staged()
+                           (std::visit([](const auto& h) { return h.host_staged(); }, m_halo)
                                 ? "host-staged"
                                 : "sent from the face buffers in place (no host staging)") +
                            ", overlapped with the slab interior");
+}
+
+template <class Real>
+typename FluidSimulation<Real>::Halo
+FluidSimulation<Real>::make_halo(parallel::Communicator& comm,
+                                 const parallel::SlabDecomposition& slabs,
+                                 const lbm::Lattice<Real>& lattice)
+{
+    if (lattice.format() == lbm::PopulationFormat::fp16s)
+        return Halo(std::in_place_index<1>, comm, slabs, lattice.stored_per_slice());
+    return Halo(std::in_place_index<0>, comm, slabs, lattice.stored_per_slice());
+}
+
+template <class Real>
+void FluidSimulation<Real>::start_halo(Populations which)
+{
+    std::visit(
+        [&](auto& halo) {
+            using Stored = typename std::decay_t<decltype(halo)>::Element;
+            halo.start(which == Populations::next ? m_lattice.template next_populations_as<Stored>()
+                                                  : m_lattice.template populations_as<Stored>());
+        },
+        m_halo);
+}
+
+template <class Real>
+void FluidSimulation<Real>::finish_halo(Populations which)
+{
+    std::visit(
+        [&](auto& halo) {
+            using Stored = typename std::decay_t<decltype(halo)>::Element;
+            halo.finish(which == Populations::next
+                            ? m_lattice.template next_populations_as<Stored>()
+                            : m_lattice.template populations_as<Stored>());
+        },
+        m_halo);
+}
+
+template <class Real>
+double FluidSimulation<Real>::halo_bytes() const
+{
+    if (m_slabs.n_ranks == 1)
+        return 0.0;
+    return std::visit([](const auto& halo) { return halo.bytes_sent(); }, m_halo);
 }
 
 template <class Real>
@@ -143,17 +193,18 @@ template <class Real>
 void FluidSimulation<Real>::advance()
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
+    m_inputs.rounding_step = static_cast<std::uint32_t>(m_step);
     const Index nl = m_slabs.local_count();
     wall_pass();
     if (m_slabs.n_ranks == 1) {
         stream_collide(1, nl);
-        m_halo.start(m_lattice.next_populations());
+        start_halo(Populations::next);
     } else {
         // Faces first, then the interior while the faces travel.
         stream_collide(1, 1);
         if (nl > 1)
             stream_collide(nl, 1);
-        m_halo.start(m_lattice.next_populations());
+        start_halo(Populations::next);
         if (nl > 2)
             stream_collide(2, nl - 2);
     }
@@ -164,6 +215,7 @@ template <class Real>
 void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& coupling)
 {
     m_inputs.body_force[2] = static_cast<Real>(body_force_z(m_step));
+    m_inputs.rounding_step = static_cast<std::uint32_t>(m_step);
     const int nl = m_slabs.local_count();
     // The coupling reads the populations of this step: everything queued so far. The
     // wall pass writes only its own array, so the coupling need not wait for it.
@@ -177,7 +229,7 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
         stream_collide(1, 1);
         if (nl > 1)
             stream_collide(nl, 1);
-        m_halo.start(m_lattice.next_populations());
+        start_halo(Populations::next);
         first = 2;
         count = nl - 2;
     }
@@ -197,7 +249,7 @@ void FluidSimulation<Real>::advance_with_coupling(const std::function<void()>& c
     if (count > 0)
         stream_collide(first, count, Slices::forced);
     if (!faces_first)
-        m_halo.start(m_lattice.next_populations());
+        start_halo(Populations::next);
     finish_step();
 }
 
@@ -211,7 +263,7 @@ void FluidSimulation<Real>::wall_pass()
 template <class Real>
 void FluidSimulation<Real>::finish_step()
 {
-    m_halo.finish(m_lattice.next_populations());
+    finish_halo(Populations::next);
     m_lattice.swap();
     ++m_step;
     if (m_mass_correction && m_step % mass_correction_interval == 0)
@@ -272,8 +324,8 @@ void FluidSimulation<Real>::restore(const std::vector<Real>& slab, long step, do
 template <class Real>
 void FluidSimulation<Real>::exchange_halo()
 {
-    m_halo.start(m_lattice.populations());
-    m_halo.finish(m_lattice.populations());
+    start_halo(Populations::current);
+    finish_halo(Populations::current);
 }
 
 template <class Real>

@@ -84,7 +84,9 @@ int main(int argc, char** argv)
     bench->add_option("--shape", bench_options.shape, "tube | duct | plates");
     bench->add_option("--diameter", bench_options.diameter, "cells across (even)");
     bench->add_option("--length", bench_options.length, "cells along z");
-    bench->add_option("--precision", bench_options.precision, "fp32 | fp64 | both");
+    bench->add_option(
+        "--precision", bench_options.precision,
+        "fp32 | fp64 | fp16s (fp32 arithmetic, 16-bit populations) | both (fp32, fp64) | all");
     bench->add_option("--collision", bench_options.collision, "bgk | trt | mrt");
     bench->add_option("--wall", bench_options.wall, "bounce-back | bouzidi");
     bench->add_option("--kernel", bench_options.kernel, "specialised | generic | both");

@@ -575,6 +575,8 @@ int run_with(const io::Scene& scene, const std::string& out_dir, const std::stri
     summary << "  \"first_step\": " << first_step << ",\n";
     summary << "  \"device\": " << json_string(device.backend + ": " + device.name) << ",\n";
     summary << "  \"precision\": " << json_string(io::to_string(scene.numerics.precision)) << ",\n";
+    summary << "  \"population_format\": "
+            << json_string(io::to_string(scene.numerics.population_format)) << ",\n";
     summary << "  \"lattice\": [" << sim.channel().nx << ", " << sim.channel().ny << ", "
             << sim.channel().nz << "],\n";
     summary << "  \"fluid_cells\": " << sim.n_fluid_cells() << ",\n";

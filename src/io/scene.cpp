@@ -221,6 +221,15 @@ NumericsScene read_numerics(SectionReader& r, const ChannelScene& channel, bool 
     n.storage = r.choice("storage", storage, {"box", "sparse"}) == "sparse"
                     ? lbm::PopulationStorage::sparse
                     : lbm::PopulationStorage::box;
+    // Stored in 16 bits, the populations of fp32 arithmetic (lbm/kernels/population_format.hpp);
+    // fp64 arithmetic stored in fp16 would spend its precision for nothing.
+    n.population_format = r.choice("population_format", "full", {"full", "fp16s"}) == "fp16s"
+                              ? lbm::PopulationFormat::fp16s
+                              : lbm::PopulationFormat::full;
+    if (n.population_format == lbm::PopulationFormat::fp16s && n.precision != Precision::fp32)
+        throw InputError(r.key("population_format"),
+                         "is \"fp16s\", which stores fp32 arithmetic's populations in 16 bits: "
+                         "it needs numerics.precision = \"fp32\" (allowed with fp64: \"full\")");
     // The coupling keys are unused, hence refused, without a capsule.
     if (with_capsule) {
         const std::string delta = r.choice("delta", "peskin4", {"peskin4", "roma3", "linear2"});
@@ -350,6 +359,11 @@ std::string to_string(lbm::WallRuleKind kind)
 std::string to_string(membrane::LawKind law)
 {
     return law == membrane::LawKind::skalak ? "skalak" : "neo-hookean";
+}
+
+std::string to_string(lbm::PopulationFormat format)
+{
+    return format == lbm::PopulationFormat::fp16s ? "fp16s" : "full";
 }
 
 std::string to_string(lbm::PopulationStorage storage)

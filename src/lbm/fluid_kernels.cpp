@@ -40,8 +40,8 @@ namespace {
 
 /// Moments of the fluid node `node` of slice z, box cell `cell`, with the half-force
 /// correction of the uniform force (bx, by, bz) plus the force field where there is one.
-template <class Real>
-CAPFLOW_HD inline Moments<Real> cell_moments(const Real* f, const LatticeView<Real>& v,
+template <class Real, class Stored>
+CAPFLOW_HD inline Moments<Real> cell_moments(const Stored* f, const LatticeView<Real>& v,
                                              const Real* force, Real bx, Real by, Real bz,
                                              Index cell, Index node, Index z)
 {
@@ -60,13 +60,22 @@ CAPFLOW_HD inline Moments<Real> cell_moments(const Real* f, const LatticeView<Re
     return moments_of(g, bx, by, bz);
 }
 
-} // namespace
+/// Calls run(populations) with the lattice's current populations as their stored type.
+/// (Not a generic lambda: nvcc allows no device lambda inside one.)
+#define CAPFLOW_WITH_STORED(lattice, run, ...)                                                     \
+    do {                                                                                           \
+        if constexpr (std::is_same_v<Real, float>)                                                 \
+            if ((lattice).format() == PopulationFormat::fp16s) {                                   \
+                run((lattice).template populations_as<Fp16s>(), __VA_ARGS__);                      \
+                return;                                                                            \
+            }                                                                                      \
+        run((lattice).template populations_as<Real>(), __VA_ARGS__);                               \
+    } while (false)
 
-template <class Real>
-void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
-                     Real* density_deviation, Real* velocity)
+template <class Real, class Stored>
+void moments_of(const Stored* f, const Lattice<Real>& lattice, WallRuleKind wall,
+                const Real* body_force, Real* density_deviation, Real* velocity)
 {
-    const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(wall);
     const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
@@ -86,12 +95,11 @@ void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real
     });
 }
 
-template <class Real>
-void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
-                             const Real* body_force, int z_first, int n_z, const SliceRect& rect,
-                             Real* velocity)
+template <class Real, class Stored>
+void velocity_slices_of(const Stored* f, const Lattice<Real>& lattice, WallRuleKind wall,
+                        const Real* body_force, int z_first, int n_z, const SliceRect& rect,
+                        Real* velocity)
 {
-    const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(wall);
     const Real* force = lattice.has_force_field() ? lattice.force_field() : nullptr;
     const Real bx = body_force[0], by = body_force[1], bz = body_force[2];
@@ -121,13 +129,11 @@ void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
     });
 }
 
-namespace {
-
-template <class WallRule, class Real>
-void wall_pass(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice, Index n_slices)
+template <class WallRule, class Real, class Stored>
+void wall_pass(const Stored* f, Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
+               Index n_slices)
 {
     const Index per_slice = lattice.links_per_slice();
-    const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(wall);
     Real* incoming = lattice.wall_incoming();
     const std::uint32_t* order = lattice.link_pass_order();
@@ -141,27 +147,20 @@ void wall_pass(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice, Ind
     });
 }
 
-} // namespace
-
-template <class Real>
-void compute_wall_incoming(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
-                           Index n_slices)
+template <class Real, class Stored>
+void wall_incoming_of(const Stored* f, Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
+                      Index n_slices)
 {
-    if (lattice.links_per_slice() == 0 || n_slices <= 0)
-        return;
     if (wall == WallRuleKind::bouzidi)
-        wall_pass<BouzidiWall>(lattice, wall, first_slice, n_slices);
+        wall_pass<BouzidiWall>(f, lattice, wall, first_slice, n_slices);
     else
-        wall_pass<BounceBackWall>(lattice, wall, first_slice, n_slices);
+        wall_pass<BounceBackWall>(f, lattice, wall, first_slice, n_slices);
 }
 
-template <class Real>
-void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
-                            const Real* body_force)
+template <class Real, class Stored>
+void equilibrium_of(Stored* f, Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
+                    const Real* body_force)
 {
-    if (static_cast<Index>(uz_slice.size()) != lattice.shape().n_slice())
-        throw Error("initialise_equilibrium: the velocity slice does not match the lattice");
-    Real* f = lattice.populations();
     const Real* uz = uz_slice.data();
     const Index n = lattice.n_stored(), per_slice = lattice.stored_per_slice();
     const Index nx = lattice.shape().nx;
@@ -177,19 +176,18 @@ void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz
         Moments<Real> m{Real(0), -Real(0.5) * bx, -Real(0.5) * by, uz[node] - Real(0.5) * bz};
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
-            f[q * n + cell] = equilibrium_shifted(q, m);
+            f[q * n + cell] = stored_population<Stored>(equilibrium_shifted(q, m));
     });
 }
 
-template <class Real>
-std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index first_slice,
-                                            Index n_slices)
+template <class Real, class Stored>
+void density_deviation_of(const Stored* f, const Lattice<Real>& lattice, Index first_slice,
+                          Index n_slices, std::vector<double>& sums)
 {
-    const Real* f = lattice.populations();
     const LatticeView<Real> v = lattice.view(WallRuleKind::bounce_back);
     const Index n_slice = v.shape.n_slice();
     const Index nx = v.shape.nx;
-    return segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_LAMBDA(Index slice, Index node) {
+    sums = segmented_reduce(n_slices, n_slice, 0.0, [=] CAPFLOW_LAMBDA(Index slice, Index node) {
         if (v.kind[node] == 0)
             return 0.0;
         const Index y = node / nx;
@@ -197,10 +195,65 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
         double sum = 0.0;
         CAPFLOW_UNROLL
         for (int q = 0; q < n_velocities; ++q)
-            sum += static_cast<double>(f[q * v.n_stored + cell] + v.shift(q));
+            sum +=
+                static_cast<double>(population_value<Real>(f[q * v.n_stored + cell]) + v.shift(q));
         return sum;
     });
 }
+
+} // namespace
+
+template <class Real>
+void compute_moments(const Lattice<Real>& lattice, WallRuleKind wall, const Real* body_force,
+                     Real* density_deviation, Real* velocity)
+{
+    CAPFLOW_WITH_STORED(lattice, moments_of, lattice, wall, body_force, density_deviation,
+                        velocity);
+}
+
+template <class Real>
+void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
+                             const Real* body_force, int z_first, int n_z, const SliceRect& rect,
+                             Real* velocity)
+{
+    CAPFLOW_WITH_STORED(lattice, velocity_slices_of, lattice, wall, body_force, z_first, n_z, rect,
+                        velocity);
+}
+
+template <class Real>
+void compute_wall_incoming(Lattice<Real>& lattice, WallRuleKind wall, Index first_slice,
+                           Index n_slices)
+{
+    if (lattice.links_per_slice() == 0 || n_slices <= 0)
+        return;
+    CAPFLOW_WITH_STORED(lattice, wall_incoming_of, lattice, wall, first_slice, n_slices);
+}
+
+template <class Real>
+void initialise_equilibrium(Lattice<Real>& lattice, const DeviceBuffer<Real>& uz_slice,
+                            const Real* body_force)
+{
+    if (static_cast<Index>(uz_slice.size()) != lattice.shape().n_slice())
+        throw Error("initialise_equilibrium: the velocity slice does not match the lattice");
+    CAPFLOW_WITH_STORED(lattice, equilibrium_of, lattice, uz_slice, body_force);
+}
+
+template <class Real>
+std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index first_slice,
+                                            Index n_slices)
+{
+    std::vector<double> sums;
+    if constexpr (std::is_same_v<Real, float>)
+        if (lattice.format() == PopulationFormat::fp16s) {
+            density_deviation_of(lattice.template populations_as<Fp16s>(), lattice, first_slice,
+                                 n_slices, sums);
+            return sums;
+        }
+    density_deviation_of(lattice.populations(), lattice, first_slice, n_slices, sums);
+    return sums;
+}
+
+#undef CAPFLOW_WITH_STORED
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
     template StreamCollideFn<Real> select_stream_collide<Real>(CollisionKind, WallRuleKind, bool,  \

@@ -5,6 +5,7 @@
 #include "capflow/lbm/d3q19.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 namespace capflow::lbm {
 
@@ -29,7 +30,7 @@ std::vector<Real> wall_terms(const SliceBoundary& b)
 /// The fluid nodes (kind != 0) of the cross-section and the solid ones that fill sectors
 /// (fill != 0), packed x | y << 16.
 std::vector<std::uint32_t> packed_launched_nodes(const LatticeShape& shape, const SliceBoundary& b,
-                                                 const std::vector<std::uint8_t>& fill)
+                                                 const std::vector<std::uint16_t>& fill)
 {
     if (shape.nx > 0xffff || shape.ny > 0xffff)
         throw Error("the lattice cross-section is " + std::to_string(shape.nx) + " x " +
@@ -73,10 +74,10 @@ LinkTables link_tables(const SliceBoundary& b)
 /// node is solid and, with the slice's first cell p populations past a sector's start,
 /// its sector holds a fluid node. A sector that runs past the slice's ends holds nodes of
 /// the slice before or after it, whose kinds are the same (the channel is z-invariant).
-std::vector<std::uint8_t> sector_fill_masks(const SliceBoundary& b, std::uint32_t per_sector)
+std::vector<std::uint16_t> sector_fill_masks(const SliceBoundary& b, std::uint32_t per_sector)
 {
     const auto n_slice = static_cast<std::int64_t>(b.kind.size());
-    std::vector<std::uint8_t> fill(b.kind.size(), 0);
+    std::vector<std::uint16_t> fill(b.kind.size(), 0);
     for (std::int64_t node = 0; node < n_slice; ++node) {
         if (b.kind[static_cast<std::size_t>(node)] != 0)
             continue;
@@ -85,7 +86,7 @@ std::vector<std::uint8_t> sector_fill_masks(const SliceBoundary& b, std::uint32_
             for (std::int64_t k = 0; k < per_sector; ++k) {
                 const std::int64_t other = ((first + k) % n_slice + n_slice) % n_slice;
                 if (b.kind[static_cast<std::size_t>(other)] != 0)
-                    fill[static_cast<std::size_t>(node)] |= static_cast<std::uint8_t>(1u << phase);
+                    fill[static_cast<std::size_t>(node)] |= static_cast<std::uint16_t>(1u << phase);
             }
         }
     }
@@ -161,13 +162,16 @@ std::vector<Real> to_real(const std::vector<double>& values)
 
 template <class Real>
 Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
-                       bool with_force_field, PopulationStorage storage)
-    : m_shape(shape), m_storage(storage), m_kind(boundary.kind), m_link_mask(boundary.link_mask),
-      m_link_offset(boundary.link_offset), m_link_fraction(to_real<Real>(boundary.fraction)),
+                       bool with_force_field, PopulationStorage storage, PopulationFormat format)
+    : m_shape(shape), m_storage(storage), m_format(format), m_kind(boundary.kind),
+      m_link_mask(boundary.link_mask), m_link_offset(boundary.link_offset),
+      m_link_fraction(to_real<Real>(boundary.fraction)),
       m_link_wall_term(wall_terms<Real>(boundary))
 {
     if (static_cast<Index>(boundary.kind.size()) != shape.n_slice())
         throw Error("Lattice: slice boundary data does not match the lattice shape");
+    if (format == PopulationFormat::fp16s && !std::is_same_v<Real, float>)
+        throw Error("Lattice: the fp16s population format stores fp32 arithmetic's populations");
     // The kernels locate cells with 32-bit arithmetic (kernels/stream.hpp).
     if (shape.n_cells() >= (Index{1} << 32))
         throw Error("the lattice has " + std::to_string(shape.n_cells()) +
@@ -176,11 +180,11 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
                     "or run on more ranks");
     // The sparse storage shares no sector with a solid cell outside its runs: it fills
     // none (a solid node inside a run, of a channel that is not convex, is left as it is).
-    const std::vector<std::uint8_t> sector_fill =
+    const std::vector<std::uint16_t> sector_fill =
         storage == PopulationStorage::sparse
-            ? std::vector<std::uint8_t>(boundary.kind.size(), 0)
-            : sector_fill_masks(boundary, sector_populations<Real>);
-    m_sector_fill = DeviceBuffer<std::uint8_t>(sector_fill);
+            ? std::vector<std::uint16_t>(boundary.kind.size(), 0)
+            : sector_fill_masks(boundary, populations_per_sector());
+    m_sector_fill = DeviceBuffer<std::uint16_t>(sector_fill);
     if (storage == PopulationStorage::sparse) {
         SparseRows rows = sparse_rows(shape, boundary);
         m_stored_per_slice = static_cast<Index>(rows.nodes.size());
@@ -201,8 +205,12 @@ Lattice<Real>::Lattice(const LatticeShape& shape, const SliceBoundary& boundary,
     m_wall_incoming = DeviceBuffer<Real>(links.node.size() * static_cast<std::size_t>(shape.nz));
     const auto n = static_cast<std::size_t>(shape.n_cells());
     const auto n_held = static_cast<std::size_t>(n_stored());
-    m_f[0] = DeviceBuffer<Real>(n_velocities * n_held);
-    m_f[1] = DeviceBuffer<Real>(n_velocities * n_held);
+    for (int k = 0; k < 2; ++k) {
+        if (format == PopulationFormat::fp16s)
+            m_f16[k] = DeviceBuffer<Fp16s>(n_velocities * n_held);
+        else
+            m_f[k] = DeviceBuffer<Real>(n_velocities * n_held);
+    }
     if (with_force_field) {
         m_force = DeviceBuffer<Real>(3 * n);
         fill(m_force.data(), static_cast<Index>(3 * n), Real(0));
@@ -230,7 +238,7 @@ LatticeView<Real> Lattice<Real>::view(WallRuleKind rule) const
     v.link_velocity = m_link_velocity.data();
     v.wall_incoming = m_wall_incoming.data();
     // n_cells < 2^32 (the constructor checks).
-    constexpr std::uint32_t per_sector = sector_populations<Real>;
+    const std::uint32_t per_sector = populations_per_sector();
     v.sector_fill = m_sector_fill.data();
     v.cells_phase = static_cast<std::uint32_t>(m_shape.n_cells()) % per_sector;
     v.slice_phase = static_cast<std::uint32_t>(m_shape.n_slice()) % per_sector;
@@ -256,9 +264,21 @@ void Lattice<Real>::for_each_held_population(F f) const
 }
 
 template <class Real>
+std::vector<Real> Lattice<Real>::stored_to_host() const
+{
+    if (m_format == PopulationFormat::full)
+        return m_f[m_current].to_host();
+    const std::vector<Fp16s> stored = m_f16[m_current].to_host();
+    std::vector<Real> values(stored.size());
+    for (std::size_t i = 0; i < stored.size(); ++i)
+        values[i] = population_value<float>(stored[i]);
+    return values;
+}
+
+template <class Real>
 std::vector<Real> Lattice<Real>::populations_to_host() const
 {
-    std::vector<Real> stored = m_f[m_current].to_host();
+    std::vector<Real> stored = stored_to_host();
     if (m_storage == PopulationStorage::box)
         return stored;
     std::vector<Real> box(n_velocities * static_cast<std::size_t>(n_cells()), Real(0));
@@ -271,16 +291,26 @@ template <class Real>
 void Lattice<Real>::load_populations(const std::vector<Real>& host)
 {
     m_density_shift = 0.0;
-    if (m_storage == PopulationStorage::box) {
-        m_f[m_current].copy_from_host(host);
-        return;
-    }
     if (host.size() != n_velocities * static_cast<std::size_t>(n_cells()))
         throw Error("Lattice: the populations to load do not match the box");
-    std::vector<Real> stored(n_velocities * static_cast<std::size_t>(n_stored()), Real(0));
-    for_each_held_population(
-        [&](std::size_t in_box, std::size_t in_store) { stored[in_store] = host[in_box]; });
-    m_f[m_current].copy_from_host(stored);
+    std::vector<Real> stored;
+    if (m_storage == PopulationStorage::box) {
+        stored = host;
+    } else {
+        stored.assign(n_velocities * static_cast<std::size_t>(n_stored()), Real(0));
+        for_each_held_population(
+            [&](std::size_t in_box, std::size_t in_store) { stored[in_store] = host[in_box]; });
+    }
+    if (m_format == PopulationFormat::full) {
+        m_f[m_current].copy_from_host(stored);
+        return;
+    }
+    // A value read from an fp16s store converts back to the same bits (binary16 values are
+    // exact in fp32), so a restart of an fp16s run continues it bitwise.
+    std::vector<Fp16s> encoded(stored.size());
+    for (std::size_t i = 0; i < stored.size(); ++i)
+        encoded[i] = stored_population<Fp16s>(static_cast<float>(stored[i]));
+    m_f16[m_current].copy_from_host(encoded);
 }
 
 template class Lattice<float>;

@@ -105,26 +105,42 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
                                   [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
-template <class Real, class Collision, class WallRule, ForceField field>
-void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
-                           Index n_slices)
+template <class Real, class Collision, class WallRule, ForceField field, class Stored>
+void launch_stream_collide_stored(Lattice<Real>& lattice, const StepInputs<Real>& in,
+                                  Index first_slice, Index n_slices)
 {
     const auto make = [&](auto rule) {
-        return StreamCollideCell<Real, Collision, decltype(rule), field>{
-            lattice.populations(),
-            lattice.next_populations(),
+        return StreamCollideCell<Real, Collision, decltype(rule), field, Stored>{
+            lattice.template populations_as<Stored>(),
+            lattice.template next_populations_as<Stored>(),
             lattice.view(in.wall_rule),
             in.rates,
             in.body_force[0],
             in.body_force[1],
             in.body_force[2],
-            field == ForceField::per_cell ? lattice.force_field() : nullptr};
+            field == ForceField::per_cell ? lattice.force_field() : nullptr,
+            in.rounding_step,
+            in.rounding_z_offset};
     };
     // After the wall pass the kernel is the same for every rule: one instance of it.
     if (lattice.wall_stage() == WallStage::separate)
         launch_cells<Real, AfterWallPass>(lattice, make(AfterWallPass{}), first_slice, n_slices);
     else
         launch_cells<Real, WallRule>(lattice, make(WallRule{}), first_slice, n_slices);
+}
+
+template <class Real, class Collision, class WallRule, ForceField field>
+void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
+                           Index n_slices)
+{
+    if constexpr (std::is_same_v<Real, float>)
+        if (lattice.format() == PopulationFormat::fp16s) {
+            launch_stream_collide_stored<Real, Collision, WallRule, field, Fp16s>(
+                lattice, in, first_slice, n_slices);
+            return;
+        }
+    launch_stream_collide_stored<Real, Collision, WallRule, field, Real>(lattice, in, first_slice,
+                                                                         n_slices);
 }
 
 template <class Real, class Collision>

@@ -133,5 +133,6 @@ void HaloExchange<Real>::finish(Real* f)
 
 template class HaloExchange<float>;
 template class HaloExchange<double>;
+template class HaloExchange<lbm::Fp16s>;
 
 } // namespace capflow::parallel

@@ -123,6 +123,17 @@ TEST(Scene, RefusesWrongTypesAndRanges)
     const std::string storage = error_of("[numerics]\nstorage = \"dense\"\n");
     EXPECT_NE(storage.find("numerics.storage"), std::string::npos);
     EXPECT_NE(storage.find("box | sparse"), std::string::npos);
+    // 16-bit populations hold fp32 arithmetic's only.
+    const std::string format = error_of("[numerics]\npopulation_format = \"fp16s\"\n");
+    EXPECT_NE(format.find("numerics.population_format"), std::string::npos);
+    EXPECT_NE(format.find("numerics.precision = \"fp32\""), std::string::npos);
+    EXPECT_NE(error_of("[numerics]\npopulation_format = \"fp8\"\n").find("full | fp16s"),
+              std::string::npos);
+    const Scene fp16s = parse_scene(
+        "[numerics]\nprecision = \"fp32\"\npopulation_format = \"fp16s\"\n", "fp16s.toml");
+    EXPECT_EQ(fp16s.numerics.population_format, lbm::PopulationFormat::fp16s);
+    EXPECT_EQ(parse_scene("", "empty.toml").numerics.population_format,
+              lbm::PopulationFormat::full);
 }
 
 TEST(Scene, ReportsTomlSyntaxErrors)

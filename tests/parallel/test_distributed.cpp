@@ -391,6 +391,82 @@ t_star_end = 1.0
         }
 }
 
+TEST(Distributed, Fp16sPopulationsFollowTheSingleRankRunInBothStoragesBitwise)
+{
+    // 16-bit populations (population_format.hpp) through the halo (2-byte faces), the box's
+    // sector fill at 16 populations a sector, the sparse runs, the wall pass and a restart:
+    // the fp32 arithmetic on the same stored bits gives the same bits on any number of
+    // ranks, in either storage, and a restart continues a run bitwise (binary16 values are
+    // exact in fp32, so the checkpoint's fp32 slab converts back to the stored bits).
+    const std::string text = R"(
+[channel]
+radius_over_a0 = 1.0
+length_over_a0 = 0.4375
+cells_per_a0 = 16
+wall = "bouzidi"
+[flow]
+Re = 10.0
+pulsation_frequency = 1.14592
+pulsation_amplitude = 2.0
+[numerics]
+precision = "fp32"
+population_format = "fp16s"
+[run]
+t_star_end = 1.0
+)";
+    io::Scene scene = io::parse_scene(text, "fp16s.toml");
+    std::vector<float> reference;
+    for (const lbm::PopulationStorage storage :
+         {lbm::PopulationStorage::box, lbm::PopulationStorage::sparse})
+        for (const lbm::WallStage stage : {lbm::WallStage::fused, lbm::WallStage::separate}) {
+            scene.numerics.storage = storage;
+            const std::string label =
+                io::to_string(storage) + (stage == lbm::WallStage::separate ? ", wall pass" : "");
+            FluidSimulation<float> distributed(scene);
+            FluidSimulation<float> alone(scene, false, parallel::Communicator::self());
+            distributed.set_wall_stage(stage);
+            alone.set_wall_stage(stage);
+            for (int s = 0; s < 150; ++s) {
+                distributed.advance();
+                alone.advance();
+            }
+            FluidSimulation<float> restarted(scene);
+            restarted.set_wall_stage(stage);
+            restarted.restore(distributed.slab_populations(), distributed.step(),
+                              distributed.target_mass());
+            for (int s = 0; s < 150; ++s) {
+                distributed.advance();
+                alone.advance();
+                restarted.advance();
+            }
+            const std::vector<float> mine = distributed.slab_populations(),
+                                     again = restarted.slab_populations(),
+                                     all = alone.slab_populations();
+            const auto n_slice = static_cast<std::size_t>(alone.channel().nx) * alone.channel().ny;
+            const auto nl = static_cast<std::size_t>(distributed.slabs().local_count());
+            const auto begin = static_cast<std::size_t>(distributed.slabs().local_begin());
+            const auto nz = static_cast<std::size_t>(alone.channel().nz);
+            const geometry::WallLinks links = geometry::build_wall_links(alone.channel());
+            std::size_t differing = 0, restart_differing = 0;
+            for (std::size_t q = 0; q < 19; ++q)
+                for (std::size_t c = 0; c < nl * n_slice; ++c) {
+                    if (links.kind[c % n_slice] == 0)
+                        continue; // the storages differ only in what solid cells hold
+                    const float f = mine[q * nl * n_slice + c];
+                    differing += f != all[q * nz * n_slice + begin * n_slice + c];
+                    restart_differing += f != again[q * nl * n_slice + c];
+                }
+            EXPECT_EQ(differing, 0u) << "populations differing from one rank's, " << label;
+            EXPECT_EQ(restart_differing, 0u) << "populations differing after a restart, " << label;
+            if (reference.empty())
+                reference = all;
+            std::size_t storage_differing = 0;
+            for (std::size_t i = 0; i < all.size(); ++i)
+                storage_differing += links.kind[i % n_slice] != 0 && all[i] != reference[i];
+            EXPECT_EQ(storage_differing, 0u) << "populations differing from the box's, " << label;
+        }
+}
+
 TEST(Distributed, SparseStorageRestartsFromTheBoxsSlab)
 {
     // A checkpoint holds the box layout: a sparse run restored from a box run's slab (and

@@ -19,9 +19,11 @@ std::string tube_scene(int radius, const std::string& wall)
            "\nwall = \"" + wall + "\"\n[flow]\nRe = 10.0\ntau = 0.8\n";
 }
 
-double tube_error(int radius, const std::string& wall)
+template <class Real = double>
+double tube_error(int radius, const std::string& wall, const std::string& numerics = "")
 {
-    app::FluidSimulation<double> sim(io::parse_scene(tube_scene(radius, wall), "tube"));
+    app::FluidSimulation<Real> sim(
+        io::parse_scene(tube_scene(radius, wall) + "[numerics]\n" + numerics, "tube"));
     // From the exact parabola, the departure decays with the slowest viscous mode,
     // e-folding time R^2/(j0^2 nu) = R^2/(5.78 nu); 3 R^2/nu is 17 e-foldings, which
     // leaves 4e-8 of the initial departure, far below the errors measured.
@@ -65,6 +67,22 @@ TEST(Poiseuille, TubeBouzidiConvergesAtSecondOrder)
     EXPECT_GT(order, 1.8);
     EXPECT_LT(order, 3.2);
     EXPECT_LT(10.0 * error[2], tube_error(16, "bounce-back"));
+}
+
+TEST(Poiseuille, TubeWithFp16sPopulationsKeepsTheFp32Accuracy)
+{
+    // fp32 arithmetic with the populations stored in 16 bits (population_format.hpp),
+    // rounded stochastically. Measured at R = 16: fp64 3.58e-4, fp32 3.58e-4, fp16s 4.25e-4
+    // (1.19x); rounded to nearest instead, fp16s gave 3.11e-3 (8.7x), its rounding errors
+    // repeating every step of the steady flow. Bound 1.5x: 26 % above the measured ratio,
+    // 6x below nearest rounding's. fp32 must be fp64 to 5 % (measured 0.2 %).
+    const double fp64 = tube_error<double>(16, "bouzidi");
+    const double fp32 = tube_error<float>(16, "bouzidi", "precision = \"fp32\"\n");
+    const double fp16s =
+        tube_error<float>(16, "bouzidi", "precision = \"fp32\"\npopulation_format = \"fp16s\"\n");
+    std::printf("R = 16 Bouzidi L2 error: fp64 %.4e, fp32 %.4e, fp16s %.4e\n", fp64, fp32, fp16s);
+    EXPECT_LT(std::abs(fp32 - fp64), 0.05 * fp64);
+    EXPECT_LT(fp16s, 1.5 * fp64);
 }
 
 std::string plates_scene(const std::string& collision, double tau)

@@ -23,7 +23,9 @@ struct PeriodErrors {
 
 /// Tube of radius R cells with alpha^2 = pi f* Re / 4 (units.hpp); runs `periods`
 /// periods from the developed exact state and measures the last one.
-PeriodErrors womersley_run(int radius, double alpha, const std::string& wall, int periods)
+template <class Real = double>
+PeriodErrors womersley_run(int radius, double alpha, const std::string& wall, int periods,
+                           const std::string& numerics = "")
 {
     const double reynolds = 10.0;
     const double frequency = 4.0 * alpha * alpha / (std::numbers::pi * reynolds);
@@ -31,8 +33,8 @@ PeriodErrors womersley_run(int radius, double alpha, const std::string& wall, in
         "[channel]\nshape = \"tube\"\nradius_over_a0 = 1.0\ncells_per_a0 = " +
         std::to_string(radius) + "\nlength_over_a0 = " + std::to_string(1.0 / radius) +
         "\nwall = \"" + wall + "\"\n[flow]\nRe = 10.0\ntau = 0.8\npulsation_amplitude = 2.0\n" +
-        "pulsation_frequency = " + std::to_string(frequency) + "\n";
-    app::FluidSimulation<double> sim(io::parse_scene(scene, "womersley"));
+        "pulsation_frequency = " + std::to_string(frequency) + "\n[numerics]\n" + numerics;
+    app::FluidSimulation<Real> sim(io::parse_scene(scene, "womersley"));
     EXPECT_NEAR(sim.units().womersley, alpha, 1e-4 * alpha);
     const double period = 2.0 * std::numbers::pi / sim.units().omega;
     const long n_steps = std::lround(periods * period);
@@ -86,6 +88,18 @@ TEST(Womersley, AlphaTenResolvesTheStokesLayer)
     // R = 16); bound 0.05 deg. Amplitude: measured 1.0002; bound 1e-3.
     const PeriodErrors e = womersley_run(32, 10.0, "bouzidi", 3);
     EXPECT_LT(e.l2_error, 7e-4);
+    EXPECT_LT(std::abs(e.phase_lag_deg), 0.05);
+    EXPECT_NEAR(e.amplitude_ratio, 1.0, 1e-3);
+}
+
+TEST(Womersley, Fp16sPopulationsFollowTheExactSolution)
+{
+    // The alpha = 1 case above with fp32 arithmetic and 16-bit populations, rounded
+    // stochastically: the same bounds. Measured: L2 2.46e-4 (fp64 2.1e-4), phase -0.004
+    // deg, amplitude 1.0003; rounded to nearest instead, L2 3.5e-3, 7x over the bound.
+    const PeriodErrors e = womersley_run<float>(
+        16, 1.0, "bouzidi", 2, "precision = \"fp32\"\npopulation_format = \"fp16s\"\n");
+    EXPECT_LT(e.l2_error, 5e-4);
     EXPECT_LT(std::abs(e.phase_lag_deg), 0.05);
     EXPECT_NEAR(e.amplitude_ratio, 1.0, 1e-3);
 }

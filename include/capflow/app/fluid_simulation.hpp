@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace capflow::app {
@@ -84,7 +85,7 @@ public:
     parallel::Communicator& communicator() { return m_comm; }
     const parallel::Communicator& communicator() const { return m_comm; }
     /// Bytes of populations this rank sends per step (halo).
-    double halo_bytes() const { return m_slabs.n_ranks > 1 ? m_halo.bytes_sent() : 0.0; }
+    double halo_bytes() const;
     /// Fluid cells of the whole lattice (the MLUPS denominator).
     long n_fluid_cells() const { return m_n_fluid_slice * m_channel.nz; }
     long n_boundary_cells() const { return m_n_boundary_slice * m_channel.nz; }
@@ -146,7 +147,15 @@ private:
     geometry::WallLinks m_links;
     long m_n_fluid_slice = 0, m_n_boundary_slice = 0, m_n_links_slice = 0;
     lbm::Lattice<Real> m_lattice;
-    parallel::HaloExchange<Real> m_halo;
+    /// The halo moves the populations as they are stored (Lattice::format).
+    using Halo = std::variant<parallel::HaloExchange<Real>, parallel::HaloExchange<lbm::Fp16s>>;
+    enum class Populations { current, next };
+    static Halo make_halo(parallel::Communicator& comm, const parallel::SlabDecomposition& slabs,
+                          const lbm::Lattice<Real>& lattice);
+    void start_halo(Populations which);
+    void finish_halo(Populations which);
+
+    Halo m_halo;
     lbm::StepInputs<Real> m_inputs;
     lbm::StreamCollideFn<Real> m_stream_collide;          ///< reads the force field if any
     lbm::StreamCollideFn<Real> m_stream_collide_unforced; ///< the same without it

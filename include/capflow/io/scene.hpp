@@ -61,9 +61,10 @@ struct NumericsScene {
     lbm::CollisionKind collision = lbm::CollisionKind::trt;
     double trt_magic = 3.0 / 16.0;
     Precision precision = Precision::fp64;
-    lbm::PopulationStorage storage = lbm::PopulationStorage::box;     ///< read: sparse for a tube
-    ibm::DeltaKind delta = ibm::DeltaKind::peskin4;                   ///< with a capsule only
-    MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4; ///< with a capsule only
+    lbm::PopulationStorage storage = lbm::PopulationStorage::box; ///< read: sparse for a tube
+    lbm::PopulationFormat population_format = lbm::PopulationFormat::full; ///< fp16s: fp32 only
+    ibm::DeltaKind delta = ibm::DeltaKind::peskin4;                        ///< with a capsule only
+    MembraneIntegrator membrane_integrator = MembraneIntegrator::rk4;      ///< with a capsule only
 };
 
 struct RunScene {
@@ -97,6 +98,7 @@ std::string to_string(lbm::CollisionKind kind);
 std::string to_string(lbm::WallRuleKind kind);
 std::string to_string(Precision precision);
 std::string to_string(lbm::PopulationStorage storage);
+std::string to_string(lbm::PopulationFormat format);
 std::string to_string(membrane::LawKind law);
 std::string to_string(ibm::DeltaKind delta);
 std::string to_string(MembraneIntegrator integrator);

@@ -19,6 +19,10 @@ struct StepInputs {
     CollisionRates<Real> rates;
     WallRuleKind wall_rule = WallRuleKind::bounce_back;
     Real body_force[3] = {0, 0, 0};
+    /// fp16s's stochastic rounding (population_format.hpp): the step being taken, and the
+    /// slice of the whole channel that local slice 0 is (-1 for the first rank's ghost).
+    std::uint32_t rounding_step = 0;
+    std::int64_t rounding_z_offset = 0;
 };
 
 /// One fused step over the slices first_slice .. first_slice + n_slices - 1: reads

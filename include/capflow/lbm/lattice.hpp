@@ -7,6 +7,7 @@
 #include "capflow/lbm/kernels/stream.hpp"
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace capflow::lbm {
@@ -39,22 +40,53 @@ enum class WallStage { fused, separate };
 template <class Real>
 class Lattice {
 public:
+    /// format fp16s needs Real = float (population_format.hpp).
     Lattice(const LatticeShape& shape, const SliceBoundary& boundary, bool with_force_field,
-            PopulationStorage storage = PopulationStorage::box);
+            PopulationStorage storage = PopulationStorage::box,
+            PopulationFormat format = PopulationFormat::full);
 
     const LatticeShape& shape() const { return m_shape; }
     /// Cells of the box: the size of the force field and of every moment field.
     Index n_cells() const { return m_shape.n_cells(); }
     PopulationStorage storage() const { return m_storage; }
+    PopulationFormat format() const { return m_format; }
+    /// Stored populations in a 32-byte sector (sector_populations).
+    std::uint32_t populations_per_sector() const
+    {
+        return static_cast<std::uint32_t>(32 / population_bytes());
+    }
+    /// Bytes of one stored population.
+    std::size_t population_bytes() const
+    {
+        return m_format == PopulationFormat::fp16s ? sizeof(Fp16s) : sizeof(Real);
+    }
     /// Cells that hold populations, per slice and in all (the populations' stride).
     Index stored_per_slice() const { return m_stored_per_slice; }
     Index n_stored() const { return m_stored_per_slice * m_shape.nz; }
     LatticeView<Real> view(WallRuleKind rule) const;
 
-    /// Post-collision populations of the last completed step.
+    /// Post-collision populations of the last completed step, in the format full (null in
+    /// fp16s: use populations_as).
     const Real* populations() const { return m_f[m_current].data(); }
     Real* populations() { return m_f[m_current].data(); }
     Real* next_populations() { return m_f[1 - m_current].data(); }
+    /// The same as the stored type: Real (format full) or Fp16s (format fp16s); null for the
+    /// other type.
+    template <class Stored>
+    const Stored* populations_as() const
+    {
+        return stored_buffers<Stored>()[m_current].data();
+    }
+    template <class Stored>
+    Stored* populations_as()
+    {
+        return stored_buffers<Stored>()[m_current].data();
+    }
+    template <class Stored>
+    Stored* next_populations_as()
+    {
+        return stored_buffers<Stored>()[1 - m_current].data();
+    }
     /// The step's output becomes the current populations; they hold any pending shift.
     void swap()
     {
@@ -104,15 +136,32 @@ private:
     /// storage holds (host).
     template <class F>
     void for_each_held_population(F f) const;
+    template <class Stored>
+    auto& stored_buffers()
+    {
+        if constexpr (std::is_same_v<Stored, Fp16s>)
+            return m_f16;
+        else
+            return m_f;
+    }
+    template <class Stored>
+    const auto& stored_buffers() const
+    {
+        return const_cast<Lattice*>(this)->stored_buffers<Stored>();
+    }
+    /// The current populations as Real, in the store's order (host).
+    std::vector<Real> stored_to_host() const;
 
     LatticeShape m_shape;
     PopulationStorage m_storage;
+    PopulationFormat m_format;
     /// Per slice node its cell among a slice's stored ones, -1 where none (host).
     std::vector<std::int32_t> m_node_slot;
     Index m_stored_per_slice = 0;
     DeviceBuffer<std::int32_t> m_row_start;
     DeviceBuffer<StoredNode> m_stored_nodes;
-    DeviceBuffer<Real> m_f[2];
+    DeviceBuffer<Real> m_f[2];    ///< format full
+    DeviceBuffer<Fp16s> m_f16[2]; ///< format fp16s
     int m_current = 0;
     DeviceBuffer<std::uint8_t> m_kind;
     DeviceBuffer<std::uint32_t> m_link_mask;
@@ -125,7 +174,7 @@ private:
     DeviceBuffer<std::uint32_t> m_link_velocity;
     DeviceBuffer<std::uint32_t> m_link_pass_order;
     DeviceBuffer<Real> m_wall_incoming;
-    DeviceBuffer<std::uint8_t> m_sector_fill;
+    DeviceBuffer<std::uint16_t> m_sector_fill;
     CellLaunch m_cell_launch = CellLaunch::box;
     WallStage m_wall_stage = WallStage::fused;
     double m_density_shift = 0.0;

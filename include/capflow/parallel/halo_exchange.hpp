@@ -16,6 +16,7 @@
 
 #include "capflow/core/config.hpp"
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/lbm/kernels/population_format.hpp"
 #include "capflow/parallel/communicator.hpp"
 #include "capflow/parallel/decomposition.hpp"
 
@@ -25,9 +26,12 @@ namespace capflow::parallel {
 
 using capflow::Index;
 
+/// Real: the type of the populations as stored (a float type, or lbm::Fp16s).
 template <class Real>
 class HaloExchange {
 public:
+    using Element = Real;
+
     /// n_slice: the cells a slice of the populations holds (the box's cross-section, or the
     /// sparse storage's runs), slices contiguous in each population's array.
     HaloExchange(Communicator& comm, const SlabDecomposition& slabs, Index n_slice);
@@ -50,5 +54,6 @@ private:
 
 extern template class HaloExchange<float>;
 extern template class HaloExchange<double>;
+extern template class HaloExchange<lbm::Fp16s>;
 
 } // namespace capflow::parallel

@@ -17,6 +17,7 @@
 
 #include "capflow/core/config.hpp"
 #include "capflow/lbm/d3q19.hpp"
+#include "capflow/lbm/kernels/population_format.hpp"
 
 #include <bit>
 #include <cstdint>
@@ -51,8 +52,8 @@ enum class PopulationStorage { box, sparse };
 /// Populations per 32-byte sector, the unit in which a GPU's L2 cache writes to its memory:
 /// a sector that a kernel writes only in part is read from memory before it is written
 /// back (its ECC covers the whole sector), so a partial write costs a sector's read.
-template <class Real>
-inline constexpr std::uint32_t sector_populations = 32 / sizeof(Real);
+template <class Stored>
+inline constexpr std::uint32_t sector_populations = 32 / sizeof(Stored);
 
 /// Non-owning view of the lattice's static data, captured by value in kernels.
 template <class Real>
@@ -80,7 +81,7 @@ struct LatticeView {
     /// first cell lies p populations past a sector's start; p = (q cells_phase + z
     /// slice_phase) mod sector_populations for population q of slice z, the two phases
     /// being n_cells and n_slice modulo sector_populations (the arrays start on a sector).
-    const std::uint8_t* sector_fill = nullptr;
+    const std::uint16_t* sector_fill = nullptr;
     std::uint32_t cells_phase = 0, slice_phase = 0;
     /// The sparse storage (null: the box): per row y, at y + 1 (rows -1 and ny padded),
     /// the stored cell that x = 0 of the row would be, so that node (x, y) of a run is cell
@@ -292,8 +293,8 @@ CAPFLOW_HD inline int count_bits(std::uint32_t v)
 /// 80 x 80 cross-section most do: every row of the tube has two) so issues its 18 loads
 /// together, as a warp of bulk cells does, and then diverges for the rules' arithmetic,
 /// the links' tables and Bouzidi's load of f*_q(x) (BouzidiWall).
-template <class WallRule, class Real>
-CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
+template <class WallRule, class Real, class Stored>
+CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, const NodeLinks& links, Real (&g)[n_velocities])
 {
     const Index n = v.n_stored;
@@ -304,12 +305,12 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
     std::int32_t link = mask != 0 ? v.link_offset[p.slice_node] : 0;
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
-    g[0] = f[at.here] + v.shift(0);
+    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = (cut ? (f + opposite(q) * n)[at.here]
-                    : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
+        g[q] = population_value<Real>(cut ? (f + opposite(q) * n)[at.here]
+                                          : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
                v.shift(q);
     }
     if (mask == 0)
@@ -322,23 +323,24 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
             const int qb = opposite(q);
             g[q] = wall_rule_incoming<WallRule>(
                 v, mask, q, v.link_fraction[link], v.link_wall_term[link], g[q],
-                [&] { return g[qb]; }, [&] { return f[q * n + cell] + v.shift(q); });
+                [&] { return g[qb]; },
+                [&] { return population_value<Real>(f[q * n + cell]) + v.shift(q); });
             ++link;
         }
     }
 }
 
 /// The same, the node's links read from the view's tables.
-template <class WallRule, class Real>
-CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
+template <class WallRule, class Real, class Stored>
+CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, Real (&g)[n_velocities])
 {
     pull<WallRule>(f, v, cell, p, node_links(v, p), g);
 }
 
 /// The same, locating the cell itself (the box storage, where a cell's index is its place).
-template <class WallRule, class Real>
-CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cell,
+template <class WallRule, class Real, class Stored>
+CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index cell,
                             Real (&g)[n_velocities])
 {
     pull<WallRule>(f, v, cell, locate(v.shape, cell), g);
@@ -348,8 +350,8 @@ CAPFLOW_HD inline void pull(const Real* f, const LatticeView<Real>& v, Index cel
 /// values the pull would have in hand, read from the same addresses with the same shift,
 /// so the result is the pull's bitwise. One thread a link, before the fused step: the
 /// wall pass (WallStage::separate).
-template <class WallRule, class Real>
-CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>& v, Index z,
+template <class WallRule, class Real, class Stored>
+CAPFLOW_HD inline Real wall_link_incoming(const Stored* f, const LatticeView<Real>& v, Index z,
                                           Index link)
 {
     const Index n = v.n_stored, node = v.link_node[link];
@@ -364,19 +366,19 @@ CAPFLOW_HD inline Real wall_link_incoming(const Real* f, const LatticeView<Real>
     const Index cell = v.stored_cell(x, y, z);
     const CellPlace place{x, y, z, node};
     const Neighbourhood at(v, cell, place, node_links(v, place));
-    const Real reflected = f[qb * n + cell] + v.shift(qb);
+    const Real reflected = population_value<Real>(f[qb * n + cell]) + v.shift(qb);
     return wall_rule_incoming<WallRule>(
         v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
-        [&] { return f[qb * n + at.shifted(dx, dy, dz)] + v.shift(qb); },
-        [&] { return f[q * n + cell] + v.shift(q); });
+        [&] { return population_value<Real>(f[qb * n + at.shifted(dx, dy, dz)]) + v.shift(qb); },
+        [&] { return population_value<Real>(f[q * n + cell]) + v.shift(q); });
 }
 
 /// The pull of the fused step after the wall pass: a cut link reads what the pass left
 /// for it instead of f*_qbar(x), and no rule runs here. Every lane of a warp issues the
 /// same 18 loads and none diverges: the rules' branches, tables and extra loads are all
 /// in the pass, which runs over the cut links alone.
-template <class Real>
-CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
+template <class Real, class Stored>
+CAPFLOW_HD inline void pull_after_wall_pass(const Stored* f, const LatticeView<Real>& v, Index cell,
                                             const CellPlace& p, const NodeLinks& links,
                                             Real (&g)[n_velocities])
 {
@@ -388,19 +390,20 @@ CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Rea
     const auto first_link =
         boundary ? static_cast<std::uint32_t>(p.z * v.links_per_slice + v.link_offset[p.slice_node])
                  : std::uint32_t{0};
-    g[0] = f[at.here] + v.shift(0);
+    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
         const std::uint32_t below = mask & ((std::uint32_t{1} << q) - 1u);
         g[q] = cut ? v.wall_incoming[first_link + count_bits(below)]
-                   : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))] + v.shift(q);
+                   : population_value<Real>((f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
+                         v.shift(q);
     }
 }
 
 /// The same, the node's links read from the view's tables.
-template <class Real>
-CAPFLOW_HD inline void pull_after_wall_pass(const Real* f, const LatticeView<Real>& v, Index cell,
+template <class Real, class Stored>
+CAPFLOW_HD inline void pull_after_wall_pass(const Stored* f, const LatticeView<Real>& v, Index cell,
                                             const CellPlace& p, Real (&g)[n_velocities])
 {
     pull_after_wall_pass(f, v, cell, p, node_links(v, p), g);

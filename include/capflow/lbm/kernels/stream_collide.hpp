@@ -6,7 +6,7 @@
 /// store into the other buffer at the same cell. Solid cells are never read through an
 /// uncut link; they write only where they share a 32-byte sector with fluid cells. The
 /// wall rules run in the pull (WallRule) or, before the step, in the wall pass (WallRule =
-/// AfterWallPass). Bytes per fluid-cell update: 2 x 19 x sizeof(Real) (+ the slice
+/// AfterWallPass). Bytes per fluid-cell update: 2 x 19 x sizeof(Stored) (+ the slice
 /// tables, which stay in cache, + the cut links of boundary cells).
 
 #include "capflow/lbm/kernels/collision.hpp"
@@ -22,14 +22,20 @@ enum class ForceField { none, per_cell };
 /// links' values from the pass (pull_after_wall_pass) and applies no rule itself.
 struct AfterWallPass {};
 
-template <class Real, class Collision, class WallRule, ForceField field>
+/// Stored: the populations' type in memory (Real, or Fp16s: population_format.hpp); the
+/// arithmetic is Real's.
+template <class Real, class Collision, class WallRule, ForceField field, class Stored = Real>
 struct StreamCollideCell {
-    const Real* f_in;
-    Real* f_out;
+    const Stored* f_in;
+    Stored* f_out;
     LatticeView<Real> lattice;
     CollisionRates<Real> rates;
     Real fx, fy, fz;
     const Real* force; ///< SoA force field (x, y, z), or null when field == none
+    /// The stochastic rounding of fp16s (population_format.hpp): the step, and the global
+    /// slice of local slice 0.
+    std::uint32_t rounding_step;
+    std::int64_t rounding_z_offset;
 
     /// A cell of the box (the box storage).
     CAPFLOW_HD void operator()(Index cell) const { at(cell, locate(lattice.shape, cell)); }
@@ -61,7 +67,7 @@ struct StreamCollideCell {
         const std::uint32_t fill = lattice.sector_fill[place.slice_node];
         if (fill == 0)
             return;
-        constexpr std::uint32_t phase_mask = sector_populations<Real> - 1;
+        constexpr std::uint32_t phase_mask = sector_populations<Stored> - 1;
         const Index n = lattice.n_stored;
         const auto here = static_cast<std::uint32_t>(cell);
         const std::uint32_t slice_phase = static_cast<std::uint32_t>(place.z) * lattice.slice_phase;
@@ -70,7 +76,7 @@ struct StreamCollideCell {
             const std::uint32_t phase =
                 (static_cast<std::uint32_t>(q) * lattice.cells_phase + slice_phase) & phase_mask;
             if ((fill >> phase) & 1u)
-                (f_out + q * n)[here] = Real(0);
+                (f_out + q * n)[here] = stored_population<Stored>(Real(0));
         }
     }
 
@@ -94,9 +100,20 @@ struct StreamCollideCell {
         Collision::apply(g, rates, gx, gy, gz);
         const Index n = lattice.n_stored;
         const auto here = static_cast<std::uint32_t>(cell); // as in pull()
-        CAPFLOW_UNROLL
-        for (int q = 0; q < n_velocities; ++q)
-            (f_out + q * n)[here] = g[q];
+        if constexpr (std::is_same_v<Stored, Fp16s>) {
+            // The place in the whole channel, modulo 2^32 (only the bits' stream needs it).
+            const auto slice = static_cast<std::uint32_t>(place.z + rounding_z_offset);
+            RoundingBits bits(static_cast<std::uint32_t>(place.slice_node) +
+                                  static_cast<std::uint32_t>(lattice.shape.n_slice()) * slice,
+                              rounding_step);
+            CAPFLOW_UNROLL
+            for (int q = 0; q < n_velocities; ++q)
+                (f_out + q * n)[here] = stored_population<Stored>(g[q], bits.next());
+        } else {
+            CAPFLOW_UNROLL
+            for (int q = 0; q < n_velocities; ++q)
+                (f_out + q * n)[here] = g[q];
+        }
     }
 };
 
