@@ -117,10 +117,15 @@ TEST(PopulationFormat, StochasticRoundingIsUnbiasedBetweenTheTwoNeighbours)
         }
         ASSERT_EQ(sum / 8192.0, static_cast<double>(v)) << v;
     }
-    // Exact binary16 values stay; the edges round to nearest.
+    // Exact binary16 values stay; from 65504 up, to nearest (65520: infinity); subnormals
+    // truncate (1.5 units of 2^-24: 1, whatever the bits; a half unit: 0).
     EXPECT_EQ(stochastic_binary16_bits(1.0f, 0x1fffu), 0x3c00u);
+    EXPECT_EQ(stochastic_binary16_bits(-1.0f, 0x1fffu), 0xbc00u);
     EXPECT_EQ(stochastic_binary16_bits(65504.0f, 0x1fffu), 0x7bffu);
-    EXPECT_EQ(stochastic_binary16_bits(std::ldexp(1.5f, -25), 0u), 0x0001u);
+    EXPECT_EQ(stochastic_binary16_bits(65520.0f, 0u), 0x7c00u);
+    EXPECT_EQ(stochastic_binary16_bits(std::ldexp(1.5f, -24), 0x1fffu), 0x0001u);
+    EXPECT_EQ(stochastic_binary16_bits(std::ldexp(1.0f, -25), 0x1fffu), 0x0000u);
+    EXPECT_EQ(stochastic_binary16_bits(-std::ldexp(3.0f, -24), 0u), 0x8003u);
 }
 
 TEST(PopulationFormat, RoundingBitsAreUniformAndDifferFromCellToCellAndStepToStep)

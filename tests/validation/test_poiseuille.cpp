@@ -72,9 +72,9 @@ TEST(Poiseuille, TubeBouzidiConvergesAtSecondOrder)
 TEST(Poiseuille, TubeWithFp16sPopulationsKeepsTheFp32Accuracy)
 {
     // fp32 arithmetic with the populations stored in 16 bits (population_format.hpp),
-    // rounded stochastically. Measured at R = 16: fp64 3.58e-4, fp32 3.58e-4, fp16s 4.25e-4
-    // (1.19x); rounded to nearest instead, fp16s gave 3.11e-3 (8.7x), its rounding errors
-    // repeating every step of the steady flow. Bound 1.5x: 26 % above the measured ratio,
+    // rounded stochastically. Measured at R = 16: fp64 3.58e-4, fp32 3.58e-4, fp16s 4.15e-4
+    // (1.16x); rounded to nearest instead, fp16s gave 3.11e-3 (8.7x), its rounding errors
+    // repeating every step of the steady flow. Bound 1.5x: 29 % above the measured ratio,
     // 6x below nearest rounding's. fp32 must be fp64 to 5 % (measured 0.2 %).
     const double fp64 = tube_error<double>(16, "bouzidi");
     const double fp32 = tube_error<float>(16, "bouzidi", "precision = \"fp32\"\n");

@@ -95,7 +95,7 @@ TEST(Womersley, AlphaTenResolvesTheStokesLayer)
 TEST(Womersley, Fp16sPopulationsFollowTheExactSolution)
 {
     // The alpha = 1 case above with fp32 arithmetic and 16-bit populations, rounded
-    // stochastically: the same bounds. Measured: L2 2.46e-4 (fp64 2.1e-4), phase -0.004
+    // stochastically: the same bounds. Measured: L2 2.48e-4 (fp64 2.1e-4), phase -0.004
     // deg, amplitude 1.0003; rounded to nearest instead, L2 3.5e-3, 7x over the bound.
     const PeriodErrors e = womersley_run<float>(
         16, 1.0, "bouzidi", 2, "precision = \"fp32\"\npopulation_format = \"fp16s\"\n");

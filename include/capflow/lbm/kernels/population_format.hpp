@@ -89,17 +89,30 @@ CAPFLOW_HD inline std::uint32_t float_bits(float v)
 
 /// The binary16 bits of v rounded stochastically: up with the probability of v's distance
 /// from the value below (Connolly, Higham and Mary 2021, doi:10.1137/20M1334796), from 13
-/// uniform random bits in the low bits of `random`. Adding them to the 13 bits that binary16
-/// drops and truncating does this for normal binary16 values; subnormal ones (|v| < 2^-14,
-/// g_q < 1.9e-9 in fp16s) and the edge of the range round to nearest.
+/// uniform random bits `random` (< 2^13). Added to the 13 fraction bits that binary16 drops,
+/// then truncated (round toward zero: one conversion on the GPU), they do exactly this for
+/// normal binary16 values; for subnormal ones (|v| < 2^-14: g_q < 1.9e-9 in fp16s) the
+/// result is v truncated, one of its two neighbours still. From 65504 up, v rounds to
+/// nearest, so that a blown-up population becomes infinite as it would unrounded.
 CAPFLOW_HD inline std::uint16_t stochastic_binary16_bits(float v, std::uint32_t random)
 {
     const std::uint32_t x = float_bits(v);
-    const std::uint32_t magnitude = x & 0x7fffffffu;
-    if (magnitude < 0x38800000u || magnitude >= 0x477fe000u)
+    if ((x & 0x7fffffffu) >= 0x477fe000u)
         return binary16_bits(v);
-    const std::uint32_t raised = magnitude + (random & 0x1fffu);
-    return static_cast<std::uint16_t>(((x >> 16) & 0x8000u) | ((raised >> 13) - (112u << 10)));
+    const std::uint32_t raised = x + random; // the sign bit is untouched: |v| < 2^31 - 2^13
+#if defined(__CUDA_ARCH__)
+    return __half_as_ushort(__float2half_rz(__uint_as_float(raised)));
+#else
+    const auto sign = static_cast<std::uint16_t>((raised >> 16) & 0x8000u);
+    const std::uint32_t magnitude = raised & 0x7fffffffu;
+    if (magnitude >= 0x38800000u) // normal: the fraction truncated, the exponent rebiased
+        return static_cast<std::uint16_t>(sign | ((magnitude >> 13) - (112u << 10)));
+    const std::uint32_t exponent = magnitude >> 23;
+    if (exponent <= 102) // below 2^-24: truncates to zero
+        return sign;
+    const std::uint32_t significand = (magnitude & 0x7fffffu) | 0x800000u;
+    return static_cast<std::uint16_t>(sign | (significand >> (126u - exponent)));
+#endif
 }
 
 /// The random bits of one cell's stochastic rounding at one step: a hash of the cell's place
