@@ -3,9 +3,9 @@
 # carried solver (.carry/gpu-bin, tools/carry.sh --gpu-binary): the fused kernel in fp32,
 # fp16s and fp64 on the paper's lattice and a large one, in both storages; the Fig. 5 step
 # in fp32 and fp16s; the carried GPU tests; then (argument "run") the Fig. 5 case to
-# t* = 400 in fp16s, its time series compared with the fp32 run's.
+# t* = 400 in fp16s, its time series compared with the fp32 run's ("run-both": and fp32).
 # Results: $OUT/population-format.txt, $OUT/bench-population-format.jsonl, $OUT/fig5-run*.
-# Usage (repository root, GPU machine): tools/gpu-population-format.sh [run]
+# Usage (repository root, GPU machine): tools/gpu-population-format.sh [run | run-both]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source tools/gpu-session.sh
@@ -38,7 +38,16 @@ for t in "$bin"/tests/test_*; do
   echo "exit $?" | tee -a "$log"
   grep -E "PASSED|FAILED|Failure|fp16s" "$work/test.txt" | head -20 | tee -a "$log"
 done
-if [[ "${1:-}" == run ]]; then
+# run: fp16s; run-both: fp32 first (its time on the same card, its series bitwise the
+# twentieth session's), kept in $OUT/fig5-run-fp32.
+if [[ "${1:-}" == run-both ]]; then
+  say "Fig. 5 to t* = 400, fp32"
+  timeout 330 tools/gpu-fig5-run.sh fp32 2>&1 | tee -a "$log"
+  tail -2 "$out/fig5-run.log" | tee -a "$log"
+  rm -rf "$out/fig5-run-fp32" && mv "$out/fig5-run" "$out/fig5-run-fp32"
+  mv "$out/fig5-run.log" "$out/fig5-run-fp32.log"
+fi
+if [[ "${1:-}" == run || "${1:-}" == run-both ]]; then
   say "Fig. 5 to t* = 400, fp16s"
   timeout 330 tools/gpu-fig5-run.sh fp16s 2>&1 | tee -a "$log"
   tail -4 "$out/fig5-run.log" | tee -a "$log"
