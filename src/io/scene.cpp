@@ -214,13 +214,6 @@ NumericsScene read_numerics(SectionReader& r, const ChannelScene& channel, bool 
     n.trt_magic = r.number("trt_magic", n.trt_magic, 0.0, 1.0, true);
     n.precision = r.choice("precision", "fp64", {"fp32", "fp64"}) == "fp32" ? Precision::fp32
                                                                             : Precision::fp64;
-    // Sparse where it was measured faster (docs/performance.md, twentieth session): the
-    // tube, whose box is 21 % solid on the paper's lattice. Plates have no solid cells
-    // and the duct's were not timed.
-    const char* storage = channel.shape == geometry::Shape::tube ? "sparse" : "box";
-    n.storage = r.choice("storage", storage, {"box", "sparse"}) == "sparse"
-                    ? lbm::PopulationStorage::sparse
-                    : lbm::PopulationStorage::box;
     // Stored in 16 bits, the populations of fp32 arithmetic (lbm/kernels/population_format.hpp);
     // fp64 arithmetic stored in fp16 would spend its precision for nothing.
     n.population_format = r.choice("population_format", "full", {"full", "fp16s"}) == "fp16s"
@@ -230,6 +223,19 @@ NumericsScene read_numerics(SectionReader& r, const ChannelScene& channel, bool 
         throw InputError(r.key("population_format"),
                          "is \"fp16s\", which stores fp32 arithmetic's populations in 16 bits: "
                          "it needs numerics.precision = \"fp32\" (allowed with fp64: \"full\")");
+    // Where each storage was measured faster (docs/performance.md, twentieth and
+    // twenty-seventh sessions): the sparse storage for a tube, whose box is 21 % solid on the
+    // paper's lattice, except fp32 populations across 160 cells and more, where the box's
+    // aligned rows win (H100: sparse +28 % at D = 120, box +9 % at 160 and +20 % at 320; fp64
+    // and fp16s: sparse at every D). Plates have no solid cells and the duct's were not timed.
+    const bool fp32_populations =
+        n.precision == Precision::fp32 && n.population_format == lbm::PopulationFormat::full;
+    const bool wide = 2.0 * channel.radius_over_a0 * channel.cells_per_a0 >= 160.0;
+    const char* storage =
+        channel.shape == geometry::Shape::tube && !(fp32_populations && wide) ? "sparse" : "box";
+    n.storage = r.choice("storage", storage, {"box", "sparse"}) == "sparse"
+                    ? lbm::PopulationStorage::sparse
+                    : lbm::PopulationStorage::box;
     // The coupling keys are unused, hence refused, without a capsule.
     if (with_capsule) {
         const std::string delta = r.choice("delta", "peskin4", {"peskin4", "roma3", "linear2"});

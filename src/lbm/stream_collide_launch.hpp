@@ -22,21 +22,31 @@ namespace capflow::lbm::detail {
 ///   spills 40-76 bytes.
 /// - after the wall pass the pull holds no rule: 256 x 5 in fp32 (48 registers), 256 x 3
 ///   in fp64 (78-80); a few kernels spill 4-12 bytes to L1.
+/// - fp16s populations (fp32 arithmetic): 256 x 5 (48 registers) with the rules in the
+///   pull too. It spills 4-28 bytes as 256 x 4 does (64), and its 40 warps keep more of
+///   the half-size loads in flight: on an H200 +12 % on the paper's tube and +13 % on a
+///   320 x 320 x 640 one (sparse storage) over 256 x 4; 256 x 6 (40 registers, spills up
+///   to 142 bytes) is faster in the large box only. The same shape for fp32 gains 2.7 %
+///   on the paper's sparse tube and loses 4-7 % elsewhere (docs/performance.md,
+///   twenty-seventh session).
 /// MRT, one moment at a time in place, holds no more than the populations; the generic
 /// kernel, which may run any operator, fits the same.
-template <class Real, class WallRule>
+template <class Real, class WallRule, class Stored>
 struct StreamCollideShape {
     static constexpr bool wall_pass = std::is_same_v<WallRule, AfterWallPass>;
     static constexpr bool fp64_rules = !wall_pass && sizeof(Real) == sizeof(double);
+    static constexpr bool fp16s = std::is_same_v<Stored, Fp16s>;
     static constexpr int block_threads = fp64_rules ? 128 : 256;
     static constexpr int min_blocks =
-        fp64_rules ? 5 : (sizeof(Real) == sizeof(float) ? 4 : 2) + (wall_pass ? 1 : 0);
+        fp64_rules ? 5
+        : fp16s    ? 5
+                   : (sizeof(Real) == sizeof(float) ? 4 : 2) + (wall_pass ? 1 : 0);
 };
 
-template <class Real, class WallRule, class F>
+template <class Real, class WallRule, class Stored, class F>
 void for_each_cell(Index n, F f)
 {
-    using Shape = StreamCollideShape<Real, WallRule>;
+    using Shape = StreamCollideShape<Real, WallRule, Stored>;
     for_each<Shape::min_blocks, Shape::block_threads>(n, f);
 }
 
@@ -46,13 +56,14 @@ void for_each_cell(Index n, F f)
 template <class Real, class WallRule, class Cell>
 void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_slice, Index n_slices)
 {
+    using Stored = std::remove_pointer_t<decltype(Cell::f_out)>;
     const Index n_slice = lattice.shape().n_slice(), nx = lattice.shape().nx;
     if (lattice.storage() == PopulationStorage::sparse) {
         // Slice s of the range, the j-th stored cell of the slice: its record (the same in
         // every slice) gives its place and its cut links in one load.
         const StoredNode* nodes = lattice.stored_slice_nodes();
         const auto n_listed = static_cast<std::uint32_t>(lattice.stored_per_slice());
-        for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
+        for_each_cell<Real, WallRule, Stored>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
             const StoredNode node = nodes[listed];
@@ -66,7 +77,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         // The j-th node of the slice's list (the same in every slice), x and y packed.
         const std::uint32_t* nodes = lattice.launched_slice_nodes();
         const auto n_listed = static_cast<std::uint32_t>(lattice.n_launched_slice_nodes());
-        for_each_cell<Real, WallRule>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
+        for_each_cell<Real, WallRule, Stored>(n_slices * n_listed, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / n_listed, listed = j - s * n_listed;
             const std::uint32_t packed = nodes[listed];
@@ -86,7 +97,7 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         const auto ny = static_cast<std::uint32_t>(lattice.shape().ny);
         const std::uint32_t tiles_x = (nx32 + tile_x - 1) / tile_x;
         const std::uint32_t per_slice = 32 * tiles_x * ((ny + tile_y - 1) / tile_y);
-        for_each_cell<Real, WallRule>(n_slices * per_slice, [=] CAPFLOW_LAMBDA(Index i) {
+        for_each_cell<Real, WallRule, Stored>(n_slices * per_slice, [=] CAPFLOW_LAMBDA(Index i) {
             const auto j = static_cast<std::uint32_t>(i);
             const std::uint32_t s = j / per_slice, in_slice = j - s * per_slice;
             const std::uint32_t tile = in_slice / 32, lane = in_slice % 32;
@@ -101,8 +112,8 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
         return;
     }
     const Index first_cell = first_slice * n_slice;
-    for_each_cell<Real, WallRule>(n_slices * n_slice,
-                                  [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
+    for_each_cell<Real, WallRule, Stored>(n_slices * n_slice,
+                                          [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
 template <class Real, class Collision, class WallRule, ForceField field, class Stored>

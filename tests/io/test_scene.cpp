@@ -22,6 +22,25 @@ std::string error_of(const std::string& text)
     return {};
 }
 
+TEST(Scene, TheDefaultStorageIsTheOneMeasuredFasterForTheTube)
+{
+    // docs/performance.md: sparse, except fp32 populations across 160 cells and more.
+    const auto storage = [](const std::string& numerics, int cells_per_a0) {
+        return parse_scene("[channel]\nradius_over_a0 = 1.0\nlength_over_a0 = 2.0\n"
+                           "cells_per_a0 = " +
+                               std::to_string(cells_per_a0) + "\n[numerics]\n" + numerics,
+                           "storage.toml")
+            .numerics.storage;
+    };
+    const std::string fp32 = "precision = \"fp32\"\n";
+    EXPECT_EQ(storage(fp32, 60), lbm::PopulationStorage::sparse);
+    EXPECT_EQ(storage(fp32, 80), lbm::PopulationStorage::box);
+    EXPECT_EQ(storage("precision = \"fp64\"\n", 160), lbm::PopulationStorage::sparse);
+    EXPECT_EQ(storage(fp32 + "population_format = \"fp16s\"\n", 160),
+              lbm::PopulationStorage::sparse);
+    EXPECT_EQ(storage(fp32 + "storage = \"sparse\"\n", 80), lbm::PopulationStorage::sparse);
+}
+
 TEST(Scene, DefaultsAreThePapersTube)
 {
     const Scene s = parse_scene("", "empty.toml");
