@@ -16,11 +16,9 @@
 namespace capflow::app {
 namespace {
 
-TEST(Distributed, WomersleyFieldsEqualTheSingleRankRunBitwise)
-{
-    // alpha = 3, Bouzidi walls (mass correction every 64 steps, summed per slice in
-    // global order), 7 slices along z: uneven slabs on 2 and 3 ranks.
-    const io::Scene scene = io::parse_scene(R"(
+/// alpha = 3, Bouzidi walls (mass correction every 64 steps, summed per slice in global
+/// order), 7 slices along z: uneven slabs on 2 and 3 ranks.
+const char* const womersley_slices = R"(
 [channel]
 radius_over_a0 = 1.0
 length_over_a0 = 0.4375
@@ -32,8 +30,11 @@ pulsation_frequency = 1.14592
 pulsation_amplitude = 2.0
 [run]
 t_star_end = 1.0
-)",
-                                            "womersley.toml");
+)";
+
+TEST(Distributed, WomersleyFieldsEqualTheSingleRankRunBitwise)
+{
+    const io::Scene scene = io::parse_scene(womersley_slices, "womersley.toml");
     FluidSimulation<double> distributed(scene);
     FluidSimulation<double> alone(scene, false, parallel::Communicator::self());
     for (int s = 0; s < 300; ++s) {
@@ -398,23 +399,10 @@ TEST(Distributed, Fp16sPopulationsFollowTheSingleRankRunInBothStoragesBitwise)
     // the fp32 arithmetic on the same stored bits gives the same bits on any number of
     // ranks, in either storage, and a restart continues a run bitwise (binary16 values are
     // exact in fp32, so the checkpoint's fp32 slab converts back to the stored bits).
-    const std::string text = R"(
-[channel]
-radius_over_a0 = 1.0
-length_over_a0 = 0.4375
-cells_per_a0 = 16
-wall = "bouzidi"
-[flow]
-Re = 10.0
-pulsation_frequency = 1.14592
-pulsation_amplitude = 2.0
-[numerics]
-precision = "fp32"
-population_format = "fp16s"
-[run]
-t_star_end = 1.0
-)";
-    io::Scene scene = io::parse_scene(text, "fp16s.toml");
+    io::Scene scene =
+        io::parse_scene(std::string(womersley_slices) + "[numerics]\nprecision = \"fp32\"\n"
+                                                        "population_format = \"fp16s\"\n",
+                        "fp16s.toml");
     std::vector<float> reference;
     for (const lbm::PopulationStorage storage :
          {lbm::PopulationStorage::box, lbm::PopulationStorage::sparse})
