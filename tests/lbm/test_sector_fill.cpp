@@ -33,24 +33,21 @@ SliceBoundary disk()
     return b;
 }
 
+/// Steps the disk once with every box launch and checks each sector of the output, the
+/// populations stored as `format` (per_sector of them a sector); `marker` (exact in the
+/// format) fills the output first, a value no step writes.
 template <class Real>
-class SectorFill : public ::testing::Test {
-};
-using Precisions = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(SectorFill, Precisions);
-
-TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
+void expect_whole_sectors(PopulationFormat format, std::size_t per_sector, Real marker)
 {
-    using Real = TypeParam;
     const SliceBoundary boundary = disk();
     for (const CellLaunch launch : {CellLaunch::box, CellLaunch::tiles_16x2, CellLaunch::tiles_8x4,
                                     CellLaunch::fluid_cells}) {
         SCOPED_TRACE("launch " + std::to_string(static_cast<int>(launch)));
-        Lattice<Real> lattice(LatticeShape{nx, ny, nz, false}, boundary, false);
+        Lattice<Real> lattice(LatticeShape{nx, ny, nz, false}, boundary, false,
+                              PopulationStorage::box, format);
         lattice.set_cell_launch(launch);
         const auto n = static_cast<std::size_t>(lattice.n_cells());
-        // The output buffer holds a marker no step writes; the input a small uniform state.
-        const Real marker = Real(1234.5);
+        // The output buffer holds the marker; the input a small uniform state.
         lattice.load_populations(std::vector<Real>(n_velocities * n, marker));
         lattice.swap();
         lattice.load_populations(std::vector<Real>(n_velocities * n, Real(0.01)));
@@ -61,8 +58,7 @@ TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
         const std::vector<Real> f = lattice.populations_to_host();
 
         // The arrays start on a sector (cudaMalloc: 256 bytes, the host allocator: 64), so
-        // the sector of entry e is e / sector_populations.
-        const std::size_t per_sector = sector_populations<Real>;
+        // the sector of entry e is e / per_sector.
         const auto fluid = [&](std::size_t e) {
             return boundary.kind[(e % n) % static_cast<std::size_t>(nx * ny)] != 0;
         };
@@ -87,6 +83,25 @@ TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
         EXPECT_GT(shared, 0u);
         EXPECT_GT(solid_only, 0u);
     }
+}
+
+template <class Real>
+class SectorFill : public ::testing::Test {
+};
+using Precisions = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(SectorFill, Precisions);
+
+TYPED_TEST(SectorFill, TheStepWritesWholeSectorsWhereFluidIsAndNothingElse)
+{
+    using Real = TypeParam;
+    expect_whole_sectors<Real>(PopulationFormat::full, sector_populations<Real>, Real(1234.5));
+}
+
+TEST(SectorFillFp16s, TheStepWritesWholeSectorsOfSixteenPopulations)
+{
+    // 2-byte populations: 16 a sector, so 16 phases of a slice's start (LatticeView::
+    // sector_fill). The marker 1.5 is stored exactly (1.5 x 2^15 = 49152 in binary16).
+    expect_whole_sectors<float>(PopulationFormat::fp16s, sector_populations<Fp16s>, 1.5f);
 }
 
 } // namespace
