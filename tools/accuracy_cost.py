@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """What accuracy costs in time: the paper's pulsatile tube flow (R/a0 = 2.5, Re = 10,
 f* = 0.02, A = 2) at 20, 40 and 80 cells per diameter, for every wall rule, collision
-operator and precision.
+operator and precision (--precisions: fp32, fp64, and fp16s, fp32 arithmetic with 16-bit
+populations).
 
 Error: `capflow run` on a one-cell-long periodic tube (the flow does not vary along z)
 for two periods from the developed Womersley state; the reported error is the mean
@@ -40,7 +41,7 @@ max_velocity = {max_velocity}
 
 [numerics]
 collision = "{collision}"
-precision = "{precision}"
+{numerics}
 
 [run]
 t_star_end = 100.0
@@ -50,10 +51,18 @@ progress_every = 1000.0
 """
 
 
-def bench(capflow, diameter, length, collision, wall, json_path):
+def numerics(precision):
+    """The [numerics] lines of a precision: fp16s is fp32 arithmetic, 16-bit populations."""
+    if precision == "fp16s":
+        return 'precision = "fp32"\npopulation_format = "fp16s"'
+    return f'precision = "{precision}"'
+
+
+def bench(capflow, diameter, length, collision, wall, json_path, precisions):
     json_path.unlink(missing_ok=True)
+    which = "all" if "fp16s" in precisions else "both"
     subprocess.run([capflow, "bench", "--diameter", str(diameter), "--length", str(length),
-                    "--collision", collision, "--wall", wall, "--precision", "both",
+                    "--collision", collision, "--wall", wall, "--precision", which,
                     "--kernel", "specialised", "--steps", "200", "--repeats", "5",
                     "--warmup", "50", "--json", str(json_path)],
                    check=True, stdout=subprocess.DEVNULL)
@@ -69,6 +78,8 @@ def main():
     parser.add_argument("--scaling", choices=["acoustic", "diffusive"], default="acoustic")
     parser.add_argument("--walls", nargs="+", default=["bounce-back", "bouzidi"])
     parser.add_argument("--collisions", nargs="+", default=["bgk", "trt", "mrt"])
+    parser.add_argument("--precisions", nargs="+", default=["fp32", "fp64"],
+                        choices=["fp32", "fp16s", "fp64"])
     args = parser.parse_args()
     coarsest = min(args.cells_per_a0)
     out = Path(args.out)
@@ -78,12 +89,13 @@ def main():
                                                 args.collisions):
         diameter, length = 5 * c, 20 * c
         max_velocity = 0.05 * (coarsest / c if args.scaling == "diffusive" else 1.0)
-        step_s = bench(args.capflow, diameter, length, collision, wall, out / "bench.jsonl")
-        for precision in ["fp32", "fp64"]:
+        step_s = bench(args.capflow, diameter, length, collision, wall, out / "bench.jsonl",
+                       args.precisions)
+        for precision in args.precisions:
             name = f"D{diameter}_{wall}_{collision}_{precision}"
             scene = out / f"{name}.toml"
             scene.write_text(SCENE.format(length=1.0 / c, cells_per_a0=c, wall=wall,
-                                          collision=collision, precision=precision,
+                                          collision=collision, numerics=numerics(precision),
                                           max_velocity=max_velocity))
             run_dir = out / name
             subprocess.run([args.capflow, "run", str(scene), "--out", str(run_dir)], check=True,
