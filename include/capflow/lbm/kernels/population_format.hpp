@@ -12,15 +12,15 @@
 /// steady flow's populations are a fixed point of the step and its rounding, whose errors
 /// repeat every step and act as a force; in capflow's tube (R = 16 cells, Bouzidi walls)
 /// that made the Poiseuille error 9x fp32's (3.1e-3 against 3.6e-4), the Womersley one 17x.
-/// Stochastic rounding leaves no bias to accumulate: 4.2e-4 and 2.5e-4 (docs/validation.md).
+/// Stochastic rounding leaves no bias to accumulate: 4.15e-4 and 2.5e-4 (docs/validation.md).
 /// Everything else that stores (the initial state, a restart, the solid cells' fill) rounds
 /// to nearest, which a restart needs: a stored value converts back to its own bits.
 ///
 /// The stored value is g_q 2^15 (an exact scaling): |g_q| up to 65504 / 2^15 = 2 fits, and
 /// values down to 2^-14 / 2^15 = 1.9e-9 stay normal numbers with their 11 bits; unscaled, a
-/// population under 6.1e-5 would lose bits as a subnormal. Both roundings are integer
-/// arithmetic on the host exactly as on the GPU (nearest: as its cvt.rn.f16.f32), so the
-/// backends store the same bits.
+/// population under 6.1e-5 would lose bits as a subnormal. The host's integer arithmetic
+/// rounds exactly as the GPU's conversions do (to nearest: cvt.rn.f16.f32; stochastically:
+/// cvt.rz.f16.f32 of the raised bits), so the backends store the same bits.
 
 #include "capflow/core/config.hpp"
 
