@@ -136,28 +136,28 @@ FluidSimulation<Real>::make_halo(parallel::Communicator& comm,
 }
 
 template <class Real>
-void FluidSimulation<Real>::start_halo(Populations which)
+template <class F>
+void FluidSimulation<Real>::with_halo(Populations which, F f)
 {
     std::visit(
         [&](auto& halo) {
             using Stored = typename std::decay_t<decltype(halo)>::Element;
-            halo.start(which == Populations::next ? m_lattice.template next_populations_as<Stored>()
-                                                  : m_lattice.template populations_as<Stored>());
+            f(halo, which == Populations::next ? m_lattice.template next_populations_as<Stored>()
+                                               : m_lattice.template populations_as<Stored>());
         },
         m_halo);
 }
 
 template <class Real>
+void FluidSimulation<Real>::start_halo(Populations which)
+{
+    with_halo(which, [](auto& halo, auto* f) { halo.start(f); });
+}
+
+template <class Real>
 void FluidSimulation<Real>::finish_halo(Populations which)
 {
-    std::visit(
-        [&](auto& halo) {
-            using Stored = typename std::decay_t<decltype(halo)>::Element;
-            halo.finish(which == Populations::next
-                            ? m_lattice.template next_populations_as<Stored>()
-                            : m_lattice.template populations_as<Stored>());
-        },
-        m_halo);
+    with_halo(which, [](auto& halo, auto* f) { halo.finish(f); });
 }
 
 template <class Real>

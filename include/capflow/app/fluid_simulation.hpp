@@ -152,6 +152,9 @@ private:
     enum class Populations { current, next };
     static Halo make_halo(parallel::Communicator& comm, const parallel::SlabDecomposition& slabs,
                           const lbm::Lattice<Real>& lattice);
+    /// f(halo, populations) with the halo and the populations of its stored type.
+    template <class F>
+    void with_halo(Populations which, F f);
     void start_halo(Populations which);
     void finish_halo(Populations which);
 
