@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# A change against its baseline on the same card, interleaved (baseline, change, baseline,
-# change) so that the card's drift shows as the spread of each: the fused kernel on the
+# Builds against each other on the same card, interleaved (all of them in turn, twice) so
+# that the card's drift shows as the spread of each: the fused kernel on the
 # paper's lattice (sparse storage, fp32, fp16s and fp64), the Fig. 5 step with its chain's
 # stage table (fp32, fp16s, fp64), and once the large lattice (320 x 320 x 640: fp32 in
 # the box, fp16s sparse, each precision's faster storage).
 # Results: $OUT/ab.txt (everything the benches print), $OUT/bench-ab.jsonl.
-# Usage (repository root, GPU machine): tools/gpu-ab.sh [BASE_DIR]
-#   the change: the carried solver (.carry/gpu-bin or $CAPFLOW_BIN); the baseline: BASE_DIR
-#   (default .carry/gpu-bin-base), a capflow binary and its commit (tools/carry.sh).
+# Usage (repository root, GPU machine): tools/gpu-ab.sh [SOLVER_DIR ...]
+#   each SOLVER_DIR a capflow binary, its libraries and its commit (tools/carry.sh); by
+#   default the baseline .carry/gpu-bin-base, then the carried solver (.carry/gpu-bin or
+#   $CAPFLOW_BIN).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source tools/gpu-session.sh
-base=${1:-.carry/gpu-bin-base}
+solvers=("$@")
+[[ ${#solvers[@]} -gt 0 ]] || solvers=(.carry/gpu-bin-base "$bin")
 begin_log ab
-echo "baseline commit $(cut -c1-7 "$base/commit") ($base)" | tee -a "$log"
+for dir in "${solvers[@]}"; do echo "solver $(cat "$dir/commit") ($dir)" | tee -a "$log"; done
 work=$(mktemp -d)
 for prec in fp32 fp16s fp64; do
   numerics="precision = \"$prec\""
@@ -32,8 +34,8 @@ bench() {
     "$work/bench.txt"
 }
 for round in 1 2; do
-  for dir in "$base" "$bin"; do
-    say "round $round: $dir (commit $(cut -c1-7 "$dir/commit"))"
+  for dir in "${solvers[@]}"; do
+    say "round $round: $dir ($(cat "$dir/commit"))"
     bench "$dir" --diameter 80 --length 320 --precision all --cells sparse --steps 200 \
       --repeats 7 --warmup 20
     for prec in fp32 fp16s fp64; do
@@ -42,8 +44,8 @@ for round in 1 2; do
     done
   done
 done
-for dir in "$base" "$bin"; do
-  say "large lattice: $dir (commit $(cut -c1-7 "$dir/commit"))"
+for dir in "${solvers[@]}"; do
+  say "large lattice: $dir ($(cat "$dir/commit"))"
   bench "$dir" --diameter 320 --length 640 --precision fp32 --cells box --steps 40 --repeats 5 \
     --warmup 10
   bench "$dir" --diameter 320 --length 640 --precision fp16s --cells sparse --steps 40 \

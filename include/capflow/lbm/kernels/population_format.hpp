@@ -162,14 +162,9 @@ CAPFLOW_HD inline float binary16_value(std::uint16_t h)
 #endif
 }
 
-/// Streaming accesses (capflow/core/streaming_access.hpp), those of a 16-bit population
-/// beside the core's.
-using capflow::load_streaming;
+/// A streaming store (capflow/core/streaming_access.hpp) of a 16-bit population, beside
+/// the core's.
 using capflow::store_streaming;
-CAPFLOW_HD inline Fp16s load_streaming(const Fp16s* p)
-{
-    return Fp16s{load_streaming(&p->bits)};
-}
 CAPFLOW_HD inline void store_streaming(Fp16s* p, Fp16s v)
 {
     store_streaming(&p->bits, v.bits);

@@ -305,13 +305,12 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
     std::int32_t link = mask != 0 ? v.link_offset[p.slice_node] : 0;
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
-    g[0] = population_value<Real>(load_streaming(f + at.here)) + v.shift(0);
+    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
-        g[q] = population_value<Real>(
-                   load_streaming(cut ? f + opposite(q) * n + at.here
-                                      : f + q * n + at.shifted(-cx(q), -cy(q), -cz(q)))) +
+        g[q] = population_value<Real>(cut ? (f + opposite(q) * n)[at.here]
+                                          : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
                v.shift(q);
     }
     if (mask == 0)
@@ -325,9 +324,7 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
             g[q] = wall_rule_incoming<WallRule>(
                 v, mask, q, v.link_fraction[link], v.link_wall_term[link], g[q],
                 [&] { return g[qb]; },
-                [&] {
-                    return population_value<Real>(load_streaming(f + q * n + cell)) + v.shift(q);
-                });
+                [&] { return population_value<Real>(f[q * n + cell]) + v.shift(q); });
             ++link;
         }
     }
@@ -369,14 +366,11 @@ CAPFLOW_HD inline Real wall_link_incoming(const Stored* f, const LatticeView<Rea
     const Index cell = v.stored_cell(x, y, z);
     const CellPlace place{x, y, z, node};
     const Neighbourhood at(v, cell, place, node_links(v, place));
-    const Real reflected = population_value<Real>(load_streaming(f + qb * n + cell)) + v.shift(qb);
+    const Real reflected = population_value<Real>(f[qb * n + cell]) + v.shift(qb);
     return wall_rule_incoming<WallRule>(
         v, v.link_mask[node], q, v.link_fraction[link], v.link_wall_term[link], reflected,
-        [&] {
-            return population_value<Real>(load_streaming(f + qb * n + at.shifted(dx, dy, dz))) +
-                   v.shift(qb);
-        },
-        [&] { return population_value<Real>(load_streaming(f + q * n + cell)) + v.shift(q); });
+        [&] { return population_value<Real>(f[qb * n + at.shifted(dx, dy, dz)]) + v.shift(qb); },
+        [&] { return population_value<Real>(f[q * n + cell]) + v.shift(q); });
 }
 
 /// The pull of the fused step after the wall pass: a cut link reads what the pass left
@@ -396,14 +390,13 @@ CAPFLOW_HD inline void pull_after_wall_pass(const Stored* f, const LatticeView<R
     const auto first_link =
         boundary ? static_cast<std::uint32_t>(p.z * v.links_per_slice + v.link_offset[p.slice_node])
                  : std::uint32_t{0};
-    g[0] = population_value<Real>(load_streaming(f + at.here)) + v.shift(0);
+    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
         const std::uint32_t below = mask & ((std::uint32_t{1} << q) - 1u);
         g[q] = cut ? v.wall_incoming[first_link + count_bits(below)]
-                   : population_value<Real>(
-                         load_streaming(f + q * n + at.shifted(-cx(q), -cy(q), -cz(q)))) +
+                   : population_value<Real>((f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
                          v.shift(q);
     }
 }
