@@ -23,7 +23,6 @@
 /// cvt.rz.f16.f32 of the raised bits), so the backends store the same bits.
 
 #include "capflow/core/config.hpp"
-#include "capflow/core/streaming_access.hpp"
 
 #include <bit>
 #include <cstdint>
@@ -160,14 +159,6 @@ CAPFLOW_HD inline float binary16_value(std::uint16_t h)
     }
     return std::bit_cast<float>(sign | ((exponent + 112u) << 23) | (fraction << 13));
 #endif
-}
-
-/// A streaming store (capflow/core/streaming_access.hpp) of a 16-bit population, beside
-/// the core's.
-using capflow::store_streaming;
-CAPFLOW_HD inline void store_streaming(Fp16s* p, Fp16s v)
-{
-    store_streaming(&p->bits, v.bits);
 }
 
 /// A stored population as the arithmetic's value.

@@ -308,10 +308,14 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
     g[0] = population_value<Real>(f[at.here]) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
+        // One load from an address the link chooses, not a choice between two loads' values:
+        // for that nvcc issued both loads for some q (the TRT unit's PTX: 960 16-bit loads
+        // against 672), and on an H200 the choice of values cost the paper's-lattice kernel
+        // 2.5 % in fp32 and 10 % in fp16s (docs/performance.md, twenty-eighth session).
         const bool cut = (mask >> q) & 1u;
-        g[q] = population_value<Real>(cut ? (f + opposite(q) * n)[at.here]
-                                          : (f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
-               v.shift(q);
+        const Stored* source =
+            cut ? f + opposite(q) * n + at.here : f + q * n + at.shifted(-cx(q), -cy(q), -cz(q));
+        g[q] = population_value<Real>(*source) + v.shift(q);
     }
     if (mask == 0)
         return;

@@ -76,7 +76,7 @@ struct StreamCollideCell {
             const std::uint32_t phase =
                 (static_cast<std::uint32_t>(q) * lattice.cells_phase + slice_phase) & phase_mask;
             if ((fill >> phase) & 1u)
-                store_streaming(f_out + q * n + here, stored_population<Stored>(Real(0)));
+                (f_out + q * n)[here] = stored_population<Stored>(Real(0));
         }
     }
 
@@ -108,11 +108,11 @@ struct StreamCollideCell {
                               rounding_step);
             CAPFLOW_UNROLL
             for (int q = 0; q < n_velocities; ++q)
-                store_streaming(f_out + q * n + here, stored_population<Stored>(g[q], bits.next()));
+                (f_out + q * n)[here] = stored_population<Stored>(g[q], bits.next());
         } else {
             CAPFLOW_UNROLL
             for (int q = 0; q < n_velocities; ++q)
-                store_streaming(f_out + q * n + here, g[q]);
+                (f_out + q * n)[here] = g[q];
         }
     }
 };
