@@ -30,7 +30,7 @@ capflow_test(test_ibm unit DEVICE SOURCES ibm/test_delta.cpp ibm/test_coupling.c
 capflow_test(test_analysis unit SOURCES analysis/test_exact_flow.cpp LIBS capflow_analysis)
 capflow_test(test_io unit SOURCES io/test_scene.cpp io/test_units.cpp LIBS capflow_io)
 capflow_test(test_app unit SOURCES app/test_bench_baseline.cpp app/test_overlapped_step.cpp
-             app/test_blown_up_reach.cpp
+             app/test_blown_up_reach.cpp app/test_flow_sample.cpp
              LIBS capflow_app)
 capflow_test(test_validation validation
              SOURCES validation/test_poiseuille.cpp validation/test_womersley.cpp

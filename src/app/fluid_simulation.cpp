@@ -405,7 +405,6 @@ std::vector<Real> FluidSimulation<Real>::slab_populations() const
 template <class Real>
 FlowSample FluidSimulation<Real>::sample() const
 {
-    const std::vector<Real> u = velocity_to_host();
     const int nx = m_channel.nx, ny = m_channel.ny, nz = m_channel.nz;
     const int nl = m_slabs.local_count();
     const auto n = static_cast<std::size_t>(m_lattice.n_cells());
@@ -423,7 +422,7 @@ FlowSample FluidSimulation<Real>::sample() const
     // The exact velocity and the role of each cross-section node, shared by the slices.
     const std::size_t n_section = static_cast<std::size_t>(nx) * ny;
     std::vector<double> exact_velocity(n_section, 0.0);
-    std::vector<char> centre_node(n_section, 0);
+    std::vector<std::uint8_t> role(n_section, 0);
     double exact2_section = 0.0, centre_exact_section = 0.0;
     long n_centre_section = 0;
     for (int j = 0; j < ny; ++j)
@@ -435,42 +434,46 @@ FlowSample FluidSimulation<Real>::sample() const
                 m_exact ? m_exact->velocity(m_channel.node_x(i), m_channel.node_y(j), t) : 0.0;
             exact_velocity[sn] = ue;
             exact2_section += ue * ue;
+            role[sn] = 1;
             const bool plates = m_channel.shape == geometry::Shape::plates;
             if (plates ? near_axis(ny, j) : near_axis(nx, i) && near_axis(ny, j)) {
-                centre_node[sn] = 1;
+                role[sn] = 2;
                 centre_exact_section += ue;
                 ++n_centre_section;
             }
         }
+    if (m_sample_velocity.size() == 0) {
+        m_sample_density = DeviceBuffer<Real>(n);
+        m_sample_velocity = DeviceBuffer<Real>(3 * n);
+        m_section_role = DeviceBuffer<std::uint8_t>(role);
+        m_section_exact = DeviceBuffer<double>(n_section);
+        m_slice_sums =
+            DeviceBuffer<double>(lbm::velocity_slice_sum_count * static_cast<std::size_t>(nl));
+    }
+    m_section_exact.copy_from_host(exact_velocity);
+    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
+    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, m_sample_density.data(),
+                         m_sample_velocity.data());
+    lbm::velocity_slice_sums(m_sample_velocity.data(), static_cast<Index>(n),
+                             static_cast<Index>(n_section), nl, m_section_role.data(),
+                             m_section_exact.data(), m_slice_sums.data());
+    const std::vector<double> sums = m_slice_sums.to_host();
     // Sums per slice (flow, error, centreline), added in global slice order: the same
-    // samples on any number of ranks.
+    // samples on any number of ranks; the largest speed over the slices in order.
     std::vector<double> per_slice(3 * static_cast<std::size_t>(nl), 0.0);
     double umax = 0.0;
     int where[3] = {0, 0, 0};
     for (int k = 1; k <= nl; ++k) {
-        double flow = 0.0, error2 = 0.0, centre = 0.0;
-        for (std::size_t sn = 0; sn < n_section; ++sn) {
-            if (m_links.kind[sn] == 0)
-                continue;
-            const std::size_t c = sn + static_cast<std::size_t>(k) * n_section;
-            const double ux = u[c], uy = u[n + c], uz = u[2 * n + c];
-            const double ue = exact_velocity[sn];
-            flow += uz;
-            error2 += ux * ux + uy * uy + (uz - ue) * (uz - ue);
-            const double speed = std::sqrt(ux * ux + uy * uy + uz * uz);
-            // A NaN wins, so that a blow-up is located where it starts.
-            if (!(speed <= umax)) {
-                umax = std::isnan(umax) ? umax : speed;
-                where[0] = static_cast<int>(sn % nx);
-                where[1] = static_cast<int>(sn / nx);
-                where[2] = m_slabs.local_begin() + k - 1;
-            }
-            if (centre_node[sn])
-                centre += uz;
+        const double* slice =
+            sums.data() + lbm::velocity_slice_sum_count * static_cast<std::size_t>(k - 1);
+        std::copy(slice, slice + 3, per_slice.begin() + 3 * (k - 1));
+        if (slice[4] >= 0.0 && !std::isnan(umax) && !(slice[3] <= umax)) {
+            umax = slice[3];
+            const auto sn = static_cast<int>(slice[4]);
+            where[0] = sn % nx;
+            where[1] = sn / nx;
+            where[2] = m_slabs.local_begin() + k - 1;
         }
-        per_slice[3 * (k - 1)] = flow;
-        per_slice[3 * (k - 1) + 1] = error2;
-        per_slice[3 * (k - 1) + 2] = centre;
     }
     double flow = 0.0, error2 = 0.0, centre = 0.0;
     const std::vector<double> all_slices = m_comm.all_gather(per_slice);

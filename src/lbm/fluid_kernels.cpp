@@ -2,8 +2,11 @@
 
 #include "capflow/core/error.hpp"
 #include "capflow/core/launch.hpp"
+#include "capflow/core/unfused.hpp"
 #include "capflow/lbm/kernels/equilibrium.hpp"
 #include "stream_collide_launch.hpp"
+
+#include <cmath>
 
 namespace capflow::lbm {
 
@@ -255,6 +258,42 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
 
 #undef CAPFLOW_WITH_STORED
 
+template <class Real>
+void velocity_slice_sums(const Real* velocity, Index n_cells, Index n_section, int n_slices,
+                         const std::uint8_t* section_role, const double* section_exact,
+                         double* sums)
+{
+    const Real* u = velocity;
+    const Index n = n_cells;
+    for_each(n_slices, [=] CAPFLOW_LAMBDA(Index slice) {
+        const Index first = (slice + 1) * n_section;
+        double flow = 0.0, error2 = 0.0, centre = 0.0, umax = 0.0, where = -1.0;
+        for (Index sn = 0; sn < n_section; ++sn) {
+            const std::uint8_t role = section_role[sn];
+            if (role == 0)
+                continue;
+            const Index c = first + sn;
+            const double ux = u[c], uy = u[n + c], uz = u[2 * n + c], dz = uz - section_exact[sn];
+            const double transverse = unfused_add(unfused_mul(ux, ux), unfused_mul(uy, uy));
+            flow = unfused_add(flow, uz);
+            error2 = unfused_add(error2, unfused_add(transverse, unfused_mul(dz, dz)));
+            const double speed = std::sqrt(unfused_add(transverse, unfused_mul(uz, uz)));
+            if (!std::isnan(umax) && !(speed <= umax)) {
+                umax = speed;
+                where = static_cast<double>(sn);
+            }
+            if (role == 2)
+                centre = unfused_add(centre, uz);
+        }
+        double* out = sums + velocity_slice_sum_count * slice;
+        out[0] = flow;
+        out[1] = error2;
+        out[2] = centre;
+        out[3] = umax;
+        out[4] = where;
+    });
+}
+
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
     template StreamCollideFn<Real> select_stream_collide<Real>(CollisionKind, WallRuleKind, bool,  \
                                                                bool);                              \
@@ -263,6 +302,8 @@ std::vector<double> slice_density_deviation(const Lattice<Real>& lattice, Index 
     template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,   \
                                                 int, int, const SliceRect&, Real*);                \
     template void compute_wall_incoming<Real>(Lattice<Real>&, WallRuleKind, Index, Index);         \
+    template void velocity_slice_sums<Real>(const Real*, Index, Index, int, const std::uint8_t*,   \
+                                            const double*, double*);                               \
     template void initialise_equilibrium<Real>(Lattice<Real>&, const DeviceBuffer<Real>&,          \
                                                const Real*);                                       \
     template std::vector<double> slice_density_deviation<Real>(const Lattice<Real>&, Index, Index);

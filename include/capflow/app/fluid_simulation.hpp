@@ -6,6 +6,7 @@
 /// wall rule -> swap. Diagnostics read the moments at sample times only.
 
 #include "capflow/analysis/exact_flow.hpp"
+#include "capflow/core/device_buffer.hpp"
 #include "capflow/core/stream.hpp"
 #include "capflow/geometry/wall_links.hpp"
 #include "capflow/io/scene.hpp"
@@ -15,6 +16,7 @@
 #include "capflow/parallel/decomposition.hpp"
 #include "capflow/parallel/halo_exchange.hpp"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -166,6 +168,14 @@ private:
     std::unique_ptr<Stream> m_coupling_stream; ///< made at the first coupled step
     StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
+    /// sample()'s device arrays, made at the first sample and kept: every cell's moments,
+    /// each section node's role (0 solid, 1 fluid, 2 fluid on the axis) and exact
+    /// velocity, and the sums of each local slice. A fresh array of every cell's velocity
+    /// each sample, copied to the host and summed there, cost a Fig. 5 run 9 % of its wall
+    /// time (docs/performance.md, twenty-eighth session).
+    mutable DeviceBuffer<Real> m_sample_density, m_sample_velocity;
+    mutable DeviceBuffer<std::uint8_t> m_section_role;
+    mutable DeviceBuffer<double> m_section_exact, m_slice_sums;
     bool m_mass_correction = false;
     double m_target_mass = 0.0; ///< total rho - 1 over fluid cells held by the correction
     long m_step = 0;

@@ -8,6 +8,7 @@
 #include "capflow/lbm/kernels/collision.hpp"
 #include "capflow/lbm/lattice.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,21 @@ template <class Real>
 void compute_velocity_slices(const Lattice<Real>& lattice, WallRuleKind wall,
                              const Real* body_force, int z_first, int n_z, const SliceRect& rect,
                              Real* velocity);
+
+/// What velocity_slice_sums() writes for each slice, in this order.
+constexpr int velocity_slice_sum_count = 5;
+
+/// For each local slice k = 1 .. n_slices of `velocity` (SoA x, y, z of n_cells each), over
+/// the section nodes whose role is not 0 (0 solid, 1 fluid, 2 fluid on the axis), in the
+/// order of the section: the sums of u_z, of |u - u_exact|^2 (u_exact = (0, 0,
+/// section_exact)) and of u_z on the axis nodes; the largest speed and the section node
+/// that first holds it (a NaN first, and then for good, so that a blow-up is located where
+/// it starts; -1 where every speed is 0). One thread a slice sums in that order with
+/// unfused operations: the same bits on every backend as a host loop gives.
+template <class Real>
+void velocity_slice_sums(const Real* velocity, Index n_cells, Index n_section, int n_slices,
+                         const std::uint8_t* section_role, const double* section_exact,
+                         double* sums);
 
 /// Sets every cell to equilibrium at rho = 1 with the velocity (0, 0, uz_slice) that
 /// is given per slice node (nx * ny values, the same for every z); uz is reduced by
