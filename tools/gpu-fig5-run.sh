@@ -27,7 +27,8 @@ reference=docs/data/h200-2026-12-20-twentieth/fig5-sparse-t400
 if [[ "$t_end" != 400 ]]; then
   # The reference's header and its rows to t* = T_END (a sample every 0.5 t*).
   mkdir -p "$run/reference"
-  head -n $((2 * ${t_end%.*} + 2)) "$reference/timeseries.csv" > "$run/reference/timeseries.csv"
+  rows=$(awk -v t="$t_end" 'BEGIN { printf "%d", 2 * t + 2.5 }')
+  head -n "$rows" "$reference/timeseries.csv" > "$run/reference/timeseries.csv"
   reference=$run/reference
 fi
 [[ "$prec" == fp32 ]] && python3 tools/compare_runs.py "$reference" "$run" --files timeseries.csv \
