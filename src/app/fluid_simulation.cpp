@@ -341,13 +341,24 @@ void FluidSimulation<Real>::moments_to_host(std::vector<Real>& density_deviation
 }
 
 template <class Real>
-std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
+const Real* FluidSimulation<Real>::kept_velocity() const
 {
     const auto n = static_cast<std::size_t>(m_lattice.n_cells());
-    DeviceBuffer<Real> density(n), velocity(3 * n);
+    if (m_sample_velocity.size() == 0) {
+        m_sample_density = DeviceBuffer<Real>(n);
+        m_sample_velocity = DeviceBuffer<Real>(3 * n);
+    }
     const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
-    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, density.data(), velocity.data());
-    return velocity.to_host();
+    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, m_sample_density.data(),
+                         m_sample_velocity.data());
+    return m_sample_velocity.data();
+}
+
+template <class Real>
+std::vector<Real> FluidSimulation<Real>::velocity_to_host() const
+{
+    kept_velocity();
+    return m_sample_velocity.to_host();
 }
 
 template <class Real>
@@ -442,21 +453,16 @@ FlowSample FluidSimulation<Real>::sample() const
                 ++n_centre_section;
             }
         }
-    if (m_sample_velocity.size() == 0) {
-        m_sample_density = DeviceBuffer<Real>(n);
-        m_sample_velocity = DeviceBuffer<Real>(3 * n);
+    if (m_section_role.size() == 0) {
         m_section_role = DeviceBuffer<std::uint8_t>(role);
         m_section_exact = DeviceBuffer<double>(n_section);
         m_slice_sums =
             DeviceBuffer<double>(lbm::velocity_slice_sum_count * static_cast<std::size_t>(nl));
     }
     m_section_exact.copy_from_host(exact_velocity);
-    const Real force[3] = {0, 0, static_cast<Real>(body_force_z(m_step))};
-    lbm::compute_moments(m_lattice, m_inputs.wall_rule, force, m_sample_density.data(),
-                         m_sample_velocity.data());
-    lbm::velocity_slice_sums(m_sample_velocity.data(), static_cast<Index>(n),
-                             static_cast<Index>(n_section), nl, m_section_role.data(),
-                             m_section_exact.data(), m_slice_sums.data());
+    lbm::velocity_slice_sums(kept_velocity(), static_cast<Index>(n), static_cast<Index>(n_section),
+                             nl, m_section_role.data(), m_section_exact.data(),
+                             m_slice_sums.data());
     const std::vector<double> sums = m_slice_sums.to_host();
     // Sums per slice (flow, error, centreline), added in global slice order: the same
     // samples on any number of ranks; the largest speed over the slices in order.

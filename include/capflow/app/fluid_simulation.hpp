@@ -130,6 +130,8 @@ public:
 
 private:
     double total_mass() const;
+    /// Every local cell's velocity (SoA) at this step, computed into the kept arrays.
+    const Real* kept_velocity() const;
     enum class Slices { all, forced, unforced };
     /// The fused step over those of local slices first_local .. first_local + n_local - 1
     /// that `which` selects.
@@ -168,11 +170,11 @@ private:
     std::unique_ptr<Stream> m_coupling_stream; ///< made at the first coupled step
     StreamEvent m_fluid_ready, m_coupled;
     std::vector<std::string> m_stages;
-    /// sample()'s device arrays, made at the first sample and kept: every cell's moments,
-    /// each section node's role (0 solid, 1 fluid, 2 fluid on the axis) and exact
-    /// velocity, and the sums of each local slice. A fresh array of every cell's velocity
-    /// each sample, copied to the host and summed there, cost a Fig. 5 run 9 % of its wall
-    /// time (docs/performance.md, twenty-eighth session).
+    /// sample()'s and profile()'s device arrays, made at their first use and kept: every
+    /// cell's moments, each section node's role (0 solid, 1 fluid, 2 fluid on the axis)
+    /// and exact velocity, and the sums of each local slice. A fresh array of every cell's
+    /// velocity each sample, copied to the host and summed there, cost a Fig. 5 run 9 % of
+    /// its wall time (docs/performance.md, twenty-eighth session).
     mutable DeviceBuffer<Real> m_sample_density, m_sample_velocity;
     mutable DeviceBuffer<std::uint8_t> m_section_role;
     mutable DeviceBuffer<double> m_section_exact, m_slice_sums;
