@@ -4,6 +4,8 @@
 #include "capflow/core/launch.hpp"
 #include "capflow/membrane/bending.hpp"
 
+#include <string>
+
 namespace capflow::membrane {
 
 namespace {
@@ -44,6 +46,53 @@ std::vector<double> spontaneous_angles(const TriangleMesh& mesh, const std::vect
     return theta0;
 }
 
+/// Entry c of node i's row: at c * n + i (a column per entry, coalesced across nodes).
+std::size_t table_index(int c, int i, int n)
+{
+    return static_cast<std::size_t>(c) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
+}
+
+/// The triangle incidence as fixed-width rows, in its order (so the gathers add in it).
+std::vector<NodeCorner> node_corners(const TriangleMesh& mesh, const NodeIncidence& tri)
+{
+    const int n = mesh.n_nodes();
+    std::vector<NodeCorner> table(static_cast<std::size_t>(max_node_triangles) * n,
+                                  NodeCorner{-1, 0, 0, 0});
+    for (int i = 0; i < n; ++i) {
+        const int count = tri.offset[i + 1] - tri.offset[i];
+        if (count > max_node_triangles)
+            throw Error("Membrane: node " + std::to_string(i) + " is a corner of " +
+                        std::to_string(count) + " triangles; the node tables hold " +
+                        std::to_string(max_node_triangles));
+        for (int c = 0; c < count; ++c) {
+            const int entry = tri.entries[tri.offset[i] + c];
+            const int t = entry / 4, slot = entry % 4;
+            const auto& corners = mesh.triangles[t];
+            table[table_index(c, i, n)] = {3 * t + slot, corners[(slot + 1) % 3],
+                                           corners[(slot + 2) % 3], 0};
+        }
+        // A padding entry names the node itself: its loads stay valid, and unused.
+        for (int c = count; c < max_node_triangles; ++c)
+            table[table_index(c, i, n)] = {-1, i, i, 0};
+    }
+    return table;
+}
+
+/// The hinge incidence as fixed-width rows of 4 h + slot, in its order; -1 pads.
+std::vector<int> node_hinge_slots(const NodeIncidence& hin, int n)
+{
+    std::vector<int> table(static_cast<std::size_t>(max_node_hinges) * n, -1);
+    for (int i = 0; i < n; ++i) {
+        const int count = hin.offset[i + 1] - hin.offset[i];
+        if (count > max_node_hinges)
+            throw Error("Membrane: node " + std::to_string(i) + " is in " + std::to_string(count) +
+                        " hinges; the node tables hold " + std::to_string(max_node_hinges));
+        for (int c = 0; c < count; ++c)
+            table[table_index(c, i, n)] = hin.entries[hin.offset[i] + c];
+    }
+    return table;
+}
+
 } // namespace
 
 Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& parameters)
@@ -60,10 +109,8 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
     m_elements = DeviceBuffer<ReferenceElement>(m_elements_host);
     m_hinges = DeviceBuffer<Hinge>(hinges);
     m_theta0 = DeviceBuffer<double>(spontaneous_angles(m_mesh, hinges));
-    m_triangle_offset = DeviceBuffer<int>(tri.offset);
-    m_triangle_entries = DeviceBuffer<int>(tri.entries);
-    m_hinge_offset = DeviceBuffer<int>(hin.offset);
-    m_hinge_entries = DeviceBuffer<int>(hin.entries);
+    m_node_corners = DeviceBuffer<NodeCorner>(node_corners(m_mesh, tri));
+    m_node_hinge_slots = DeviceBuffer<int>(node_hinge_slots(hin, m_mesh.n_nodes()));
     m_triangle_force = DeviceBuffer<Vec3>(3 * m_mesh.triangles.size());
     m_hinge_force = DeviceBuffer<Vec3>(4 * hinges.size());
     m_volume_gradient = DeviceBuffer<Vec3>(m_mesh.nodes.size());
@@ -72,9 +119,8 @@ Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& para
 
 void Membrane::project_volume(Vec3* x)
 {
-    const int* tri = m_triangles.data();
-    const int* t_offset = m_triangle_offset.data();
-    const int* t_entries = m_triangle_entries.data();
+    const NodeCorner* corners = m_node_corners.data();
+    const int n = n_nodes();
     Vec3* gradient = m_volume_gradient.data();
     // The gradient g_i = dV/dx_i, kept for the correction below, and the sums |dV/dx|^2
     // and 6 V in the same pass over the nodes (the reduction calls its term once per
@@ -89,10 +135,11 @@ void Membrane::project_volume(Vec3* x)
         [=] CAPFLOW_LAMBDA(Index i) {
             const Vec3 origin = x[0];
             Vec3 g;
-            for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
-                const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
-                g += cross(x[tri[3 * t + (slot + 1) % 3]] - origin,
-                           x[tri[3 * t + (slot + 2) % 3]] - origin);
+            CAPFLOW_UNROLL
+            for (int c = 0; c < max_node_triangles; ++c) {
+                const NodeCorner corner = corners[c * n + i];
+                if (corner.force_slot >= 0)
+                    g += cross(x[corner.j] - origin, x[corner.k] - origin);
             }
             g = (1.0 / 6.0) * g;
             gradient[i] = g;
@@ -138,24 +185,32 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
         m_parameters.volume_stiffness > 0.0
             ? -m_parameters.volume_stiffness * (volume(x) - m_reference_volume) / m_reference_volume
             : 0.0;
-    const int* t_offset = m_triangle_offset.data();
-    const int* t_entries = m_triangle_entries.data();
-    const int* h_offset = m_hinge_offset.data();
-    const int* h_entries = m_hinge_entries.data();
-    for_each<1, membrane_block>(n_nodes(), [=] CAPFLOW_LAMBDA(Index i) {
+    const NodeCorner* corners = m_node_corners.data();
+    const int* hinge_slots = m_node_hinge_slots.data();
+    const int n = n_nodes();
+    const bool penalty = pressure != 0.0;
+    for_each<1, membrane_block>(n, [=] CAPFLOW_LAMBDA(Index i) {
         Vec3 sum;
         Vec3 volume_gradient;
-        for (int e = t_offset[i]; e < t_offset[i + 1]; ++e) {
-            const int t = t_entries[e] / 4, slot = t_entries[e] % 4;
-            sum += tri_force[3 * t + slot];
-            const Vec3& xj = x[tri[3 * t + (slot + 1) % 3]];
-            const Vec3& xk = x[tri[3 * t + (slot + 2) % 3]];
-            volume_gradient += cross(xj, xk);
+        CAPFLOW_UNROLL
+        for (int c = 0; c < max_node_triangles; ++c) {
+            const NodeCorner corner = corners[c * n + i];
+            if (corner.force_slot < 0)
+                continue;
+            sum += tri_force[corner.force_slot];
+            if (penalty)
+                volume_gradient += cross(x[corner.j], x[corner.k]);
         }
-        if (bending)
-            for (int e = h_offset[i]; e < h_offset[i + 1]; ++e)
-                sum += hinge_force[4 * (h_entries[e] / 4) + h_entries[e] % 4];
-        force[i] = sum + (pressure / 6.0) * volume_gradient;
+        if (bending) {
+            CAPFLOW_UNROLL
+            for (int c = 0; c < max_node_hinges; ++c) {
+                const int slot = hinge_slots[c * n + i];
+                if (slot >= 0)
+                    sum += hinge_force[slot];
+            }
+        }
+        // Without the penalty (pressure 0) its term is +-0: left out.
+        force[i] = penalty ? sum + (pressure / 6.0) * volume_gradient : sum;
     });
 }
 

@@ -1,11 +1,13 @@
 // The assembled membrane forces: minus the gradient of the total energy, and the
 // static pressure-radius relation of an inflated sphere.
 #include "capflow/core/device_buffer.hpp"
+#include "capflow/core/error.hpp"
 #include "capflow/membrane/membrane.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace capflow::membrane {
@@ -159,6 +161,35 @@ TEST(MembraneForces, InflatedSphereFollowsLaplace)
             EXPECT_NEAR(e3 / e4, 4.0, 0.2)
                 << "law " << static_cast<int>(law.kind) << " eta " << eta;
         }
+}
+
+/// A bipyramid over a regular `n`-gon: its two apexes are corners of n triangles each.
+TriangleMesh bipyramid(int n)
+{
+    TriangleMesh mesh;
+    mesh.nodes.push_back({0.0, 0.0, 1.0});
+    mesh.nodes.push_back({0.0, 0.0, -1.0});
+    for (int i = 0; i < n; ++i) {
+        const double phi = 2.0 * std::numbers::pi * i / n;
+        mesh.nodes.push_back({std::cos(phi), std::sin(phi), 0.0});
+    }
+    for (int i = 0; i < n; ++i) {
+        const int a = 2 + i, b = 2 + (i + 1) % n;
+        mesh.triangles.push_back({a, b, 0}); // counter-clockwise seen from outside
+        mesh.triangles.push_back({b, a, 1});
+    }
+    return mesh;
+}
+
+TEST(MembraneTables, ANodeOfMoreTrianglesThanTheTablesHoldIsRefused)
+{
+    // The gathers read fixed-width node tables (max_node_triangles, max_node_hinges): a
+    // mesh beyond them must stop at setup, not drop a node's triangles.
+    const MembraneParameters p{{LawKind::skalak, 1.0, 10.0}, 0.05, 0.0};
+    const TriangleMesh fits = bipyramid(max_node_triangles);
+    ASSERT_GT(enclosed_volume(fits.nodes, fits), 0.0); // oriented outwards
+    EXPECT_NO_THROW(Membrane(fits, p));
+    EXPECT_THROW(Membrane(bipyramid(max_node_triangles + 1), p), Error);
 }
 
 } // namespace

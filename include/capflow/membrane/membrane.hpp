@@ -4,7 +4,8 @@
 ///
 /// Assembly is race-free and deterministic: every triangle and hinge writes its own
 /// per-node contributions, then each node gathers those of its triangles and hinges in
-/// a fixed order (compressed incidence lists). No atomics, the same sum on CPU and GPU.
+/// a fixed order (the incidence lists' order, kept in fixed-width node tables). No
+/// atomics, the same sum on CPU and GPU.
 
 #include "capflow/core/device_buffer.hpp"
 #include "capflow/core/vec3.hpp"
@@ -29,6 +30,19 @@ struct MembraneEnergy {
 };
 
 /// The two sums of the volume projection, reduced together (a monoid under +).
+/// A node's corner of one of its triangles, a row of the node tables: where the
+/// triangle's force on the node is kept (3 t + slot) and the triangle's two other
+/// corners, in its order (j follows the node, k follows j). force_slot < 0 pads a row.
+struct alignas(16) NodeCorner {
+    int force_slot, j, k, padding;
+};
+
+/// Widths of the node tables: the triangles around a node, and the hinges it is in (as
+/// an edge's end or a wing: twice its valence). The icosphere's and the biconcave
+/// mesh's nodes have 5 or 6 triangles, 10 or 12 hinges.
+inline constexpr int max_node_triangles = 8;
+inline constexpr int max_node_hinges = 16;
+
 struct ProjectionSums {
     double gradient_norm2; ///< |dV/dx|^2
     double six_volume;     ///< 6 V
@@ -76,8 +90,11 @@ private:
     DeviceBuffer<ReferenceElement> m_elements; ///< per triangle
     DeviceBuffer<Hinge> m_hinges;
     DeviceBuffer<double> m_theta0; ///< spontaneous angle per hinge
-    DeviceBuffer<int> m_triangle_offset, m_triangle_entries;
-    DeviceBuffer<int> m_hinge_offset, m_hinge_entries;
+    /// Node tables, column after column (entry c of node i at c * n_nodes + i), so that
+    /// a node's gather issues all its loads at once instead of following a compressed
+    /// row entry by entry (a chain of dependent loads beside the fluid).
+    DeviceBuffer<NodeCorner> m_node_corners;        ///< max_node_triangles per node
+    DeviceBuffer<int> m_node_hinge_slots;           ///< 4 h + slot, or -1; max_node_hinges per node
     DeviceBuffer<Vec3> m_triangle_force;            ///< 3 per triangle (slot order)
     DeviceBuffer<Vec3> m_hinge_force;               ///< 4 per hinge
     DeviceBuffer<Vec3> m_volume_gradient;           ///< per node
