@@ -56,8 +56,7 @@ std::size_t table_index(int c, int i, int n)
 std::vector<NodeCorner> node_corners(const TriangleMesh& mesh, const NodeIncidence& tri)
 {
     const int n = mesh.n_nodes();
-    std::vector<NodeCorner> table(static_cast<std::size_t>(max_node_triangles) * n,
-                                  NodeCorner{-1, 0, 0, 0});
+    std::vector<NodeCorner> table(static_cast<std::size_t>(max_node_triangles) * n);
     for (int i = 0; i < n; ++i) {
         const int count = tri.offset[i + 1] - tri.offset[i];
         if (count > max_node_triangles)
@@ -69,16 +68,17 @@ std::vector<NodeCorner> node_corners(const TriangleMesh& mesh, const NodeInciden
             const int t = entry / 4, slot = entry % 4;
             const auto& corners = mesh.triangles[t];
             table[table_index(c, i, n)] = {3 * t + slot, corners[(slot + 1) % 3],
-                                           corners[(slot + 2) % 3], 0};
+                                           corners[(slot + 2) % 3], 1};
         }
-        // A padding entry names the node itself: its loads stay valid, and unused.
+        // Padding: the node's first corner's force and the node itself, not used.
         for (int c = count; c < max_node_triangles; ++c)
-            table[table_index(c, i, n)] = {-1, i, i, 0};
+            table[table_index(c, i, n)] = {table[table_index(0, i, n)].force_slot, i, i, 0};
     }
     return table;
 }
 
-/// The hinge incidence as fixed-width rows of 4 h + slot, in its order; -1 pads.
+/// The hinge incidence as fixed-width rows of 4 h + slot, in its order, padded with
+/// -1 - (4 h + slot) of the node's first hinge (-1 - 0 where it is in none).
 std::vector<int> node_hinge_slots(const NodeIncidence& hin, int n)
 {
     std::vector<int> table(static_cast<std::size_t>(max_node_hinges) * n, -1);
@@ -89,6 +89,9 @@ std::vector<int> node_hinge_slots(const NodeIncidence& hin, int n)
                         " hinges; the node tables hold " + std::to_string(max_node_hinges));
         for (int c = 0; c < count; ++c)
             table[table_index(c, i, n)] = hin.entries[hin.offset[i] + c];
+        const int padding = count > 0 ? -1 - hin.entries[hin.offset[i]] : -1;
+        for (int c = count; c < max_node_hinges; ++c)
+            table[table_index(c, i, n)] = padding;
     }
     return table;
 }
@@ -135,11 +138,16 @@ void Membrane::project_volume(Vec3* x)
         [=] CAPFLOW_LAMBDA(Index i) {
             const Vec3 origin = x[0];
             Vec3 g;
+            // Every entry loaded, then the used ones added: no branch between the loads.
+            NodeCorner corner[max_node_triangles];
+            CAPFLOW_UNROLL
+            for (int c = 0; c < max_node_triangles; ++c)
+                corner[c] = corners[c * n + i];
             CAPFLOW_UNROLL
             for (int c = 0; c < max_node_triangles; ++c) {
-                const NodeCorner corner = corners[c * n + i];
-                if (corner.force_slot >= 0)
-                    g += cross(x[corner.j] - origin, x[corner.k] - origin);
+                const Vec3 term = cross(x[corner[c].j] - origin, x[corner[c].k] - origin);
+                if (corner[c].used)
+                    g += term;
             }
             g = (1.0 / 6.0) * g;
             gradient[i] = g;
@@ -190,25 +198,36 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
     const int n = n_nodes();
     const bool penalty = pressure != 0.0;
     for_each<1, membrane_block>(n, [=] CAPFLOW_LAMBDA(Index i) {
+        // Every entry loaded, then the used ones added in the incidence order: no branch
+        // between the loads.
+        NodeCorner corner[max_node_triangles];
+        CAPFLOW_UNROLL
+        for (int c = 0; c < max_node_triangles; ++c)
+            corner[c] = corners[c * n + i];
         Vec3 sum;
-        Vec3 volume_gradient;
         CAPFLOW_UNROLL
         for (int c = 0; c < max_node_triangles; ++c) {
-            const NodeCorner corner = corners[c * n + i];
-            if (corner.force_slot < 0)
-                continue;
-            sum += tri_force[corner.force_slot];
-            if (penalty)
-                volume_gradient += cross(x[corner.j], x[corner.k]);
+            const Vec3 f = tri_force[corner[c].force_slot];
+            if (corner[c].used)
+                sum += f;
         }
         if (bending) {
+            int slot[max_node_hinges];
+            CAPFLOW_UNROLL
+            for (int c = 0; c < max_node_hinges; ++c)
+                slot[c] = hinge_slots[c * n + i];
             CAPFLOW_UNROLL
             for (int c = 0; c < max_node_hinges; ++c) {
-                const int slot = hinge_slots[c * n + i];
-                if (slot >= 0)
-                    sum += hinge_force[slot];
+                const Vec3 f = hinge_force[slot[c] >= 0 ? slot[c] : -1 - slot[c]];
+                if (slot[c] >= 0)
+                    sum += f;
             }
         }
+        Vec3 volume_gradient;
+        if (penalty)
+            for (int c = 0; c < max_node_triangles; ++c)
+                if (corner[c].used)
+                    volume_gradient += cross(x[corner[c].j], x[corner[c].k]);
         // Without the penalty (pressure 0) its term is +-0: left out.
         force[i] = penalty ? sum + (pressure / 6.0) * volume_gradient : sum;
     });

@@ -30,11 +30,13 @@ struct MembraneEnergy {
 };
 
 /// The two sums of the volume projection, reduced together (a monoid under +).
-/// A node's corner of one of its triangles, a row of the node tables: where the
+/// A node's corner of one of its triangles, an entry of the node tables: where the
 /// triangle's force on the node is kept (3 t + slot) and the triangle's two other
-/// corners, in its order (j follows the node, k follows j). force_slot < 0 pads a row.
+/// corners, in its order (j follows the node, k follows j). An entry that pads a row has
+/// used = 0 and valid indices (the node's own), so that a gather loads every entry
+/// unconditionally and only adds the used ones.
 struct alignas(16) NodeCorner {
-    int force_slot, j, k, padding;
+    int force_slot, j, k, used;
 };
 
 /// Widths of the node tables: the triangles around a node, and the hinges it is in (as
