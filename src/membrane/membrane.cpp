@@ -96,6 +96,16 @@ std::vector<int> node_hinge_slots(const NodeIncidence& hin, int n)
     return table;
 }
 
+/// Node i's row of a node table (entry c at c * n + i), every entry loaded before any is
+/// used: no branch separates the loads, so they are in flight together.
+template <class T, int width>
+CAPFLOW_HD inline void load_row(const T* table, int n, Index i, T (&row)[width])
+{
+    CAPFLOW_UNROLL
+    for (int c = 0; c < width; ++c)
+        row[c] = table[c * n + i];
+}
+
 } // namespace
 
 Membrane::Membrane(const TriangleMesh& reference, const MembraneParameters& parameters)
@@ -138,11 +148,9 @@ void Membrane::project_volume(Vec3* x)
         [=] CAPFLOW_LAMBDA(Index i) {
             const Vec3 origin = x[0];
             Vec3 g;
-            // Every entry loaded, then the used ones added: no branch between the loads.
+            // Every entry loaded, then the used ones added.
             NodeCorner corner[max_node_triangles];
-            CAPFLOW_UNROLL
-            for (int c = 0; c < max_node_triangles; ++c)
-                corner[c] = corners[c * n + i];
+            load_row(corners, n, i, corner);
             CAPFLOW_UNROLL
             for (int c = 0; c < max_node_triangles; ++c) {
                 const Vec3 term = cross(x[corner[c].j] - origin, x[corner[c].k] - origin);
@@ -201,9 +209,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
         // Every entry loaded, then the used ones added in the incidence order: no branch
         // between the loads.
         NodeCorner corner[max_node_triangles];
-        CAPFLOW_UNROLL
-        for (int c = 0; c < max_node_triangles; ++c)
-            corner[c] = corners[c * n + i];
+        load_row(corners, n, i, corner);
         Vec3 sum;
         CAPFLOW_UNROLL
         for (int c = 0; c < max_node_triangles; ++c) {
@@ -213,9 +219,7 @@ void Membrane::compute_forces(const Vec3* x, Vec3* force)
         }
         if (bending) {
             int slot[max_node_hinges];
-            CAPFLOW_UNROLL
-            for (int c = 0; c < max_node_hinges; ++c)
-                slot[c] = hinge_slots[c * n + i];
+            load_row(hinge_slots, n, i, slot);
             CAPFLOW_UNROLL
             for (int c = 0; c < max_node_hinges; ++c) {
                 const Vec3 f = hinge_force[slot[c] >= 0 ? slot[c] : -1 - slot[c]];
