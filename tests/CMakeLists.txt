@@ -20,6 +20,7 @@ capflow_test(test_core unit DEVICE SOURCES core/test_launch.cpp
              LIBS capflow_core)
 capflow_test(test_lbm unit DEVICE SOURCES lbm/test_d3q19.cpp lbm/test_collision.cpp lbm/test_stream.cpp
              lbm/test_sector_fill.cpp lbm/test_population_format.cpp
+             lbm/test_population_access.cpp
              LIBS capflow_lbm)
 capflow_test(test_geometry unit SOURCES geometry/test_wall_links.cpp LIBS capflow_geometry)
 capflow_test(test_membrane unit DEVICE

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 
 namespace capflow::app {
 
@@ -66,9 +67,15 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
     m_stream_collide = lbm::select_stream_collide<Real>(n.collision, scene.channel.wall,
                                                         with_force_field, generic_kernel);
     // Slices outside the capsule's reach skip the force-field read (12 or 24 bytes of
-    // the 164 or 328 a forced cell update moves).
-    m_stream_collide_unforced =
-        lbm::select_stream_collide<Real>(n.collision, scene.channel.wall, false, generic_kernel);
+    // the 164 or 328 a forced cell update moves). Beside a capsule's chain, 16-bit
+    // populations load and store with the streaming hint, so that the chain's data stay
+    // in L2 (lbm/kernels/population_access.hpp).
+    const bool streaming_hint = with_force_field && !generic_kernel &&
+                                std::is_same_v<Real, float> &&
+                                n.population_format == lbm::PopulationFormat::fp16s;
+    m_stream_collide_unforced = lbm::select_stream_collide<Real>(
+        n.collision, scene.channel.wall, false, generic_kernel,
+        streaming_hint ? lbm::CacheHint::evict_first : lbm::CacheHint::keep);
     m_forced_count = m_channel.nz;
 
     if (scene.flow.drive == io::DriveKind::shear)
@@ -89,7 +96,9 @@ FluidSimulation<Real>::FluidSimulation(const io::Scene& scene, bool generic_kern
         (n.storage == lbm::PopulationStorage::sparse
              ? std::to_string(m_lattice.stored_per_slice()) + " of " +
                    std::to_string(m_channel.nx * m_channel.ny) + " cells a slice stored (sparse)"
-             : std::string("every cell of the box stored")));
+             : std::string("every cell of the box stored")) +
+        (streaming_hint ? "; the slices beside the capsule's chain with the streaming cache hint"
+                        : ""));
     m_stages.push_back("walls: " + io::to_string(scene.channel.wall) + " on " +
                        std::to_string(m_n_links_slice) + " cut links per slice");
     m_mass_correction = scene.channel.wall == lbm::WallRuleKind::bouzidi;

@@ -12,17 +12,20 @@ namespace capflow::lbm {
 
 template <class Real>
 StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKind wall,
-                                            bool with_force_field, bool generic)
+                                            bool with_force_field, bool generic, CacheHint hint)
 {
+    if (hint == CacheHint::evict_first && (generic || with_force_field))
+        throw Error("select_stream_collide: the streaming hint is for the specialised kernel "
+                    "without the force field");
     if (generic)
         return detail::select_generic<Real>();
     switch (collision) {
     case CollisionKind::bgk:
-        return detail::select_bgk<Real>(wall, with_force_field);
+        return detail::select_bgk<Real>(wall, with_force_field, hint);
     case CollisionKind::trt:
-        return detail::select_trt<Real>(wall, with_force_field);
+        return detail::select_trt<Real>(wall, with_force_field, hint);
     default:
-        return detail::select_mrt<Real>(wall, with_force_field);
+        return detail::select_mrt<Real>(wall, with_force_field, hint);
     }
 }
 
@@ -296,7 +299,7 @@ void velocity_slice_sums(const Real* velocity, Index n_cells, Index n_section, i
 
 #define CAPFLOW_INSTANTIATE(Real)                                                                  \
     template StreamCollideFn<Real> select_stream_collide<Real>(CollisionKind, WallRuleKind, bool,  \
-                                                               bool);                              \
+                                                               bool, CacheHint);                   \
     template void compute_moments<Real>(const Lattice<Real>&, WallRuleKind, const Real*, Real*,    \
                                         Real*);                                                    \
     template void compute_velocity_slices<Real>(const Lattice<Real>&, WallRuleKind, const Real*,   \

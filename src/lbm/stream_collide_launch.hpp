@@ -116,12 +116,13 @@ void launch_cells(const Lattice<Real>& lattice, const Cell& cell, Index first_sl
                                           [=] CAPFLOW_LAMBDA(Index i) { cell(first_cell + i); });
 }
 
-template <class Real, class Collision, class WallRule, ForceField field, class Stored>
+template <class Real, class Collision, class WallRule, ForceField field, class Stored,
+          CacheHint hint>
 void launch_stream_collide_stored(Lattice<Real>& lattice, const StepInputs<Real>& in,
                                   Index first_slice, Index n_slices)
 {
     const auto make = [&](auto rule) {
-        return StreamCollideCell<Real, Collision, decltype(rule), field, Stored>{
+        return StreamCollideCell<Real, Collision, decltype(rule), field, Stored, hint>{
             lattice.template populations_as<Stored>(),
             lattice.template next_populations_as<Stored>(),
             lattice.view(in.wall_rule),
@@ -140,38 +141,59 @@ void launch_stream_collide_stored(Lattice<Real>& lattice, const StepInputs<Real>
         launch_cells<Real, WallRule>(lattice, make(WallRule{}), first_slice, n_slices);
 }
 
-template <class Real, class Collision, class WallRule, ForceField field>
+template <class Real, class Collision, class WallRule, ForceField field,
+          CacheHint hint = CacheHint::keep>
 void launch_stream_collide(Lattice<Real>& lattice, const StepInputs<Real>& in, Index first_slice,
                            Index n_slices)
 {
     if constexpr (std::is_same_v<Real, float>)
         if (lattice.format() == PopulationFormat::fp16s) {
-            launch_stream_collide_stored<Real, Collision, WallRule, field, Fp16s>(
+            launch_stream_collide_stored<Real, Collision, WallRule, field, Fp16s, hint>(
                 lattice, in, first_slice, n_slices);
             return;
         }
-    launch_stream_collide_stored<Real, Collision, WallRule, field, Real>(lattice, in, first_slice,
-                                                                         n_slices);
+    // fp32 and fp64 populations take plain accesses whatever the hint (population_access.hpp).
+    launch_stream_collide_stored<Real, Collision, WallRule, field, Real, CacheHint::keep>(
+        lattice, in, first_slice, n_slices);
 }
 
+/// The kernel without the force field of one wall rule, with the populations' cache hint:
+/// the streaming hint is built for fp32 arithmetic only, and taken by 16-bit populations
+/// alone, where it was measured to shorten the capsule's step (fp32 populations: no gain
+/// beside the chain, 15 % slower alone; fp64: 7 % slower).
+template <class Real, class Collision, class WallRule>
+StreamCollideFn<Real> select_unforced(CacheHint hint)
+{
+    if constexpr (std::is_same_v<Real, float>) {
+        if (hint == CacheHint::evict_first)
+            return &launch_stream_collide<Real, Collision, WallRule, ForceField::none,
+                                          CacheHint::evict_first>;
+    } else if (hint == CacheHint::evict_first) {
+        throw Error("the populations' streaming hint is built for fp32 arithmetic only");
+    }
+    return &launch_stream_collide<Real, Collision, WallRule, ForceField::none>;
+}
+
+/// The kernel of one collision and wall rule; the streaming hint (evict_first) only for a
+/// kernel without the force field (the slices that run beside the capsule's chain).
 template <class Real, class Collision>
-StreamCollideFn<Real> select_for_collision(WallRuleKind wall, bool with_force_field)
+StreamCollideFn<Real> select_for_collision(WallRuleKind wall, bool with_force_field, CacheHint hint)
 {
     if (wall == WallRuleKind::bouzidi)
         return with_force_field
                    ? &launch_stream_collide<Real, Collision, BouzidiWall, ForceField::per_cell>
-                   : &launch_stream_collide<Real, Collision, BouzidiWall, ForceField::none>;
+                   : select_unforced<Real, Collision, BouzidiWall>(hint);
     return with_force_field
                ? &launch_stream_collide<Real, Collision, BounceBackWall, ForceField::per_cell>
-               : &launch_stream_collide<Real, Collision, BounceBackWall, ForceField::none>;
+               : select_unforced<Real, Collision, BounceBackWall>(hint);
 }
 
 template <class Real>
-StreamCollideFn<Real> select_bgk(WallRuleKind wall, bool with_force_field);
+StreamCollideFn<Real> select_bgk(WallRuleKind wall, bool with_force_field, CacheHint hint);
 template <class Real>
-StreamCollideFn<Real> select_trt(WallRuleKind wall, bool with_force_field);
+StreamCollideFn<Real> select_trt(WallRuleKind wall, bool with_force_field, CacheHint hint);
 template <class Real>
-StreamCollideFn<Real> select_mrt(WallRuleKind wall, bool with_force_field);
+StreamCollideFn<Real> select_mrt(WallRuleKind wall, bool with_force_field, CacheHint hint);
 template <class Real>
 StreamCollideFn<Real> select_generic();
 

@@ -3,12 +3,12 @@
 namespace capflow::lbm::detail {
 
 template <class Real>
-StreamCollideFn<Real> select_mrt(WallRuleKind wall, bool with_force_field)
+StreamCollideFn<Real> select_mrt(WallRuleKind wall, bool with_force_field, CacheHint hint)
 {
-    return select_for_collision<Real, MrtCollision>(wall, with_force_field);
+    return select_for_collision<Real, MrtCollision>(wall, with_force_field, hint);
 }
 
-template StreamCollideFn<float> select_mrt<float>(WallRuleKind, bool);
-template StreamCollideFn<double> select_mrt<double>(WallRuleKind, bool);
+template StreamCollideFn<float> select_mrt<float>(WallRuleKind, bool, CacheHint);
+template StreamCollideFn<double> select_mrt<double>(WallRuleKind, bool, CacheHint);
 
 } // namespace capflow::lbm::detail

@@ -6,6 +6,7 @@
 
 #include "capflow/core/slice_rect.hpp"
 #include "capflow/lbm/kernels/collision.hpp"
+#include "capflow/lbm/kernels/population_access.hpp"
 #include "capflow/lbm/lattice.hpp"
 
 #include <cstdint>
@@ -34,10 +35,14 @@ using StreamCollideFn = void (*)(Lattice<Real>&, const StepInputs<Real>&, Index 
                                  Index n_slices);
 
 /// The specialised kernel for the scene's choices; generic = true returns the single
-/// kernel that decides collision, wall rule and force field per cell at run time.
+/// kernel that decides collision, wall rule and force field per cell at run time. hint:
+/// the populations' cache hint; evict_first only without the force field, in fp32
+/// arithmetic, and not for the generic kernel; only 16-bit populations take it, fp32 ones
+/// load and store plainly with it (population_access.hpp says why).
 template <class Real>
 StreamCollideFn<Real> select_stream_collide(CollisionKind collision, WallRuleKind wall,
-                                            bool with_force_field, bool generic = false);
+                                            bool with_force_field, bool generic = false,
+                                            CacheHint hint = CacheHint::keep);
 
 /// Name of the kernel select_stream_collide returns, for logs and summaries.
 std::string stream_collide_name(CollisionKind collision, WallRuleKind wall, bool with_force_field,

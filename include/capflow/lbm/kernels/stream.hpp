@@ -17,6 +17,7 @@
 
 #include "capflow/core/config.hpp"
 #include "capflow/lbm/d3q19.hpp"
+#include "capflow/lbm/kernels/population_access.hpp"
 #include "capflow/lbm/kernels/population_format.hpp"
 
 #include <bit>
@@ -293,7 +294,8 @@ CAPFLOW_HD inline int count_bits(std::uint32_t v)
 /// 80 x 80 cross-section most do: every row of the tube has two) so issues its 18 loads
 /// together, as a warp of bulk cells does, and then diverges for the rules' arithmetic,
 /// the links' tables and Bouzidi's load of f*_q(x) (BouzidiWall).
-template <class WallRule, class Real, class Stored>
+/// `hint`: the populations' cache hint (population_access.hpp).
+template <class WallRule, CacheHint hint = CacheHint::keep, class Real, class Stored>
 CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index cell,
                             const CellPlace& p, const NodeLinks& links, Real (&g)[n_velocities])
 {
@@ -305,7 +307,7 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
     std::int32_t link = mask != 0 ? v.link_offset[p.slice_node] : 0;
     // The pending density shift is added to each value as it is read, before any wall
     // rule: the same operations, in the same order, as on populations that hold it.
-    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
+    g[0] = population_value<Real>(load_population<hint>(f + at.here)) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         // One load from an address the link chooses, not a choice between two loads' values:
@@ -315,7 +317,7 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
         const bool cut = (mask >> q) & 1u;
         const Stored* source =
             cut ? f + opposite(q) * n + at.here : f + q * n + at.shifted(-cx(q), -cy(q), -cz(q));
-        g[q] = population_value<Real>(*source) + v.shift(q);
+        g[q] = population_value<Real>(load_population<hint>(source)) + v.shift(q);
     }
     if (mask == 0)
         return;
@@ -328,7 +330,10 @@ CAPFLOW_HD inline void pull(const Stored* f, const LatticeView<Real>& v, Index c
             g[q] = wall_rule_incoming<WallRule>(
                 v, mask, q, v.link_fraction[link], v.link_wall_term[link], g[q],
                 [&] { return g[qb]; },
-                [&] { return population_value<Real>(f[q * n + cell]) + v.shift(q); });
+                [&] {
+                    return population_value<Real>(load_population<hint>(f + q * n + cell)) +
+                           v.shift(q);
+                });
             ++link;
         }
     }
@@ -381,7 +386,7 @@ CAPFLOW_HD inline Real wall_link_incoming(const Stored* f, const LatticeView<Rea
 /// for it instead of f*_qbar(x), and no rule runs here. Every lane of a warp issues the
 /// same 18 loads and none diverges: the rules' branches, tables and extra loads are all
 /// in the pass, which runs over the cut links alone.
-template <class Real, class Stored>
+template <CacheHint hint = CacheHint::keep, class Real, class Stored>
 CAPFLOW_HD inline void pull_after_wall_pass(const Stored* f, const LatticeView<Real>& v, Index cell,
                                             const CellPlace& p, const NodeLinks& links,
                                             Real (&g)[n_velocities])
@@ -394,13 +399,14 @@ CAPFLOW_HD inline void pull_after_wall_pass(const Stored* f, const LatticeView<R
     const auto first_link =
         boundary ? static_cast<std::uint32_t>(p.z * v.links_per_slice + v.link_offset[p.slice_node])
                  : std::uint32_t{0};
-    g[0] = population_value<Real>(f[at.here]) + v.shift(0);
+    g[0] = population_value<Real>(load_population<hint>(f + at.here)) + v.shift(0);
     CAPFLOW_UNROLL
     for (int q = 1; q < n_velocities; ++q) {
         const bool cut = (mask >> q) & 1u;
         const std::uint32_t below = mask & ((std::uint32_t{1} << q) - 1u);
         g[q] = cut ? v.wall_incoming[first_link + count_bits(below)]
-                   : population_value<Real>((f + q * n)[at.shifted(-cx(q), -cy(q), -cz(q))]) +
+                   : population_value<Real>(
+                         load_population<hint>(f + q * n + at.shifted(-cx(q), -cy(q), -cz(q)))) +
                          v.shift(q);
     }
 }

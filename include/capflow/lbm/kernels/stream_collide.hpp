@@ -23,8 +23,9 @@ enum class ForceField { none, per_cell };
 struct AfterWallPass {};
 
 /// Stored: the populations' type in memory (Real, or Fp16s: population_format.hpp); the
-/// arithmetic is Real's.
-template <class Real, class Collision, class WallRule, ForceField field, class Stored = Real>
+/// arithmetic is Real's. hint: the populations' cache hint (population_access.hpp).
+template <class Real, class Collision, class WallRule, ForceField field, class Stored = Real,
+          CacheHint hint = CacheHint::keep>
 struct StreamCollideCell {
     const Stored* f_in;
     Stored* f_out;
@@ -76,7 +77,7 @@ struct StreamCollideCell {
             const std::uint32_t phase =
                 (static_cast<std::uint32_t>(q) * lattice.cells_phase + slice_phase) & phase_mask;
             if ((fill >> phase) & 1u)
-                (f_out + q * n)[here] = stored_population<Stored>(Real(0));
+                store_population<hint>(f_out + q * n + here, stored_population<Stored>(Real(0)));
         }
     }
 
@@ -85,9 +86,9 @@ struct StreamCollideCell {
     {
         Real g[n_velocities];
         if constexpr (std::is_same_v<WallRule, AfterWallPass>)
-            pull_after_wall_pass(f_in, lattice, cell, place, links, g);
+            pull_after_wall_pass<hint>(f_in, lattice, cell, place, links, g);
         else
-            pull<WallRule>(f_in, lattice, cell, place, links, g);
+            pull<WallRule, hint>(f_in, lattice, cell, place, links, g);
         Real gx = fx, gy = fy, gz = fz;
         if constexpr (field == ForceField::per_cell) {
             // The force field covers the box, whatever the populations' storage.
@@ -108,11 +109,12 @@ struct StreamCollideCell {
                               rounding_step);
             CAPFLOW_UNROLL
             for (int q = 0; q < n_velocities; ++q)
-                (f_out + q * n)[here] = stored_population<Stored>(g[q], bits.next());
+                store_population<hint>(f_out + q * n + here,
+                                       stored_population<Stored>(g[q], bits.next()));
         } else {
             CAPFLOW_UNROLL
             for (int q = 0; q < n_velocities; ++q)
-                (f_out + q * n)[here] = g[q];
+                store_population<hint>(f_out + q * n + here, g[q]);
         }
     }
 };
